@@ -1,1 +1,57 @@
-fn main() {}
+//! Developer commands for the digital pilot workspace (`cargo xtask ...`).
+//!
+//! One dispatch `match` below; each command lives in its own module.
+
+mod plot;
+mod report;
+mod reproduce;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: cargo xtask <reproduce [--check] [--quiet]>";
+
+/// The workspace root: the parent of this crate's manifest directory.
+fn project_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest.parent().map(PathBuf::from).unwrap_or(manifest)
+}
+
+/// A usage error: one line on standard error and exit status 2.
+fn usage_error(message: &str) -> ExitCode {
+    eprintln!("xtask: {message} ({USAGE})");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some((command, rest)) = args.split_first() else {
+        return usage_error("no command given");
+    };
+    let result = match command.as_str() {
+        "reproduce" => {
+            let mut check = false;
+            let mut quiet = false;
+            for flag in rest {
+                match flag.as_str() {
+                    "--check" => check = true,
+                    "--quiet" => quiet = true,
+                    other => return usage_error(&format!("unknown flag `{other}` for reproduce")),
+                }
+            }
+            reproduce::run(&project_root(), check, quiet)
+        }
+        "help" | "--help" | "-h" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => return usage_error(&format!("unknown command `{other}`")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

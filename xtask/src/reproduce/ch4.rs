@@ -1,0 +1,12 @@
+//! Chapter IV: an attacker/target aircraft application (F-8): reproduced in `cargo xtask reproduce`.
+
+use anyhow::Result;
+
+use crate::report::{Context, Section};
+
+/// Builds this chapter's section of the report.
+pub(crate) fn run(_ctx: &Context) -> Result<Section> {
+    let mut s = Section::new("ch4", "Chapter IV: an attacker/target aircraft application (F-8)");
+    s.text("This chapter's reproduction is not built yet; its issue tracks it.");
+    Ok(s)
+}
