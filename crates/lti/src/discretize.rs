@@ -69,11 +69,13 @@ impl<const N: usize, const M: usize> StateSpace<N, M> {
     /// The exact state at time `t0 + t` from `x0` at `t0` under the constant input `u`.
     ///
     /// # Errors
-    /// Non-finite `x0`, `u` or `t`, and the errors of [`StateSpace::discretize`].
+    /// Non-finite `x0`, `u` or `t`, the errors of [`StateSpace::discretize`], and
+    /// [`crate::Error::Overflow`] if the state is not representable.
     pub fn response(&self, x0: &SVector<f64, N>, u: &SVector<f64, M>, t: f64) -> Result<SVector<f64, N>> {
         finite_matrix("x0", x0)?;
         finite_matrix("u", u)?;
-        Ok(self.discretize(t)?.step(x0, u))
+        let x = self.discretize(t)?.step(x0, u);
+        if x.iter().all(|v| v.is_finite()) { Ok(x) } else { Err(crate::Error::Overflow { what: "response" }) }
     }
 
     /// The exact state after a piecewise-constant input: `segments` lists

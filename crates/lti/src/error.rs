@@ -97,6 +97,12 @@ pub enum Error {
         /// The 1-norm of the scaled matrix `A t`.
         norm: f64,
     },
+    /// A result overflowed to infinity although every input was finite.
+    #[error("{what} overflowed: the result is not representable in f64")]
+    Overflow {
+        /// What was being computed.
+        what: &'static str,
+    },
     /// A linear solve inside an algorithm met a singular matrix.
     #[error("singular matrix in {what}")]
     Singular {

@@ -76,7 +76,23 @@ impl PitchModel {
     /// Phi(t) = [1, (J/B)(1 - e^{-B t/J}); 0, e^{-B t/J}],
     /// written as [1, t phi_1(-a t); 0, e^{-a t}] so that B = 0 gives [1, t; 0, 1].
     /// Valid for any real t.
-    pub fn transition(&self, t: f64) -> Matrix2<f64> {
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteValue`] for a non-finite `t`; [`Error::ExponentialOverflow`]
+    /// when e^{-a t} overflows (a large negative `t` with damping).
+    pub fn transition(&self, t: f64) -> Result<Matrix2<f64>> {
+        finite_value("t", t)?;
+        let phi = self.transition_unchecked(t);
+        if phi.iter().all(|v| v.is_finite()) {
+            Ok(phi)
+        } else {
+            Err(Error::ExponentialOverflow { norm: (self.decay_rate() * t).abs() })
+        }
+    }
+
+    /// [`PitchModel::transition`] without validation, for hot loops.
+    #[inline]
+    pub fn transition_unchecked(&self, t: f64) -> Matrix2<f64> {
         let z = -self.decay_rate() * t;
         Matrix2::new(1.0, t * phi1(z), 0.0, z.exp())
     }
@@ -95,13 +111,19 @@ impl PitchModel {
     /// general augmented-matrix method.
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`] for a non-finite state, torque or time.
+    /// [`Error::NonFiniteValue`] for a non-finite state, torque or time;
+    /// [`Error::ExponentialOverflow`] when the result is not representable.
     pub fn response(&self, x0: &Vector2<f64>, torque: f64, t: f64) -> Result<Vector2<f64>> {
         finite_value("x0[0]", x0[0])?;
         finite_value("x0[1]", x0[1])?;
         finite_value("torque", torque)?;
         finite_value("t", t)?;
-        Ok(self.response_unchecked(x0, torque, t))
+        let x = self.response_unchecked(x0, torque, t);
+        if x.iter().all(|v| v.is_finite()) {
+            Ok(x)
+        } else {
+            Err(Error::ExponentialOverflow { norm: (self.decay_rate() * t).abs() })
+        }
     }
 
     /// [`PitchModel::response`] without validation, for hot loops whose
@@ -127,7 +149,7 @@ mod tests {
             let p = PitchModel::new(j, b).unwrap();
             for t in [-1.5, 0.0, 0.1, 2.0, 7.0] {
                 let general = p.state_space().transition(t).unwrap();
-                assert_relative_eq!(p.transition(t), general, epsilon = 1e-14, max_relative = 1e-12);
+                assert_relative_eq!(p.transition(t).unwrap(), general, epsilon = 1e-14, max_relative = 1e-12);
             }
         }
     }
@@ -151,7 +173,7 @@ mod tests {
         let p = PitchModel::new(j, b).unwrap();
         let e = (-b / j * t).exp();
         let printed = Matrix2::new(1.0, -j / b * e + j / b, 0.0, e);
-        assert_relative_eq!(p.transition(t), printed, max_relative = 1e-14);
+        assert_relative_eq!(p.transition(t).unwrap(), printed, max_relative = 1e-14);
     }
 
     #[test]

@@ -41,12 +41,12 @@ impl TimeGrid {
             return Err(Error::StepNotPositive { dt });
         }
         let span = tf - t0;
-        if !(span >= 0.0) || !span.is_finite() {
+        if span.is_nan() || span < 0.0 || !span.is_finite() {
             return Err(Error::InvalidHorizon { t0, tf });
         }
         let ratio = span / dt;
         let steps = ratio.round();
-        if !(steps <= MAX_STEPS) {
+        if steps > MAX_STEPS {
             return Err(Error::InvalidHorizon { t0, tf });
         }
         if (ratio - steps).abs() > 1e-9 * steps.max(1.0) {

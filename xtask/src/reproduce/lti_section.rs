@@ -34,7 +34,7 @@ pub(crate) fn run(_ctx: &Context) -> Result<Section> {
         let general = pitch.state_space();
         let (mut d_phi, mut d_resp) = (0.0f64, 0.0f64);
         for t in [-1.5, 0.1, 1.0, 3.0, 7.0] {
-            let closed = pitch.transition(t);
+            let closed = pitch.transition(t)?;
             let numeric = general.transition(t)?;
             d_phi = d_phi.max((closed - numeric).amax());
             for u in [1.0, -1.0] {

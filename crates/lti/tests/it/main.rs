@@ -1,0 +1,5 @@
+//! Integration tests of `lti`: oracles, properties and adversarial input.
+
+mod adversarial;
+mod oracles;
+mod properties;
