@@ -1,0 +1,199 @@
+//! Minimum final time over switch times: a Levenberg-Marquardt feasibility
+//! solve at fixed tf inside a continuation that lowers tf while the target
+//! stays reachable.
+//!
+//! The continuation only ever accepts a final time at which the terminal
+//! residual meets the tolerance, and starts from the caller's feasible
+//! schedule, so the result is never later than the start.
+
+use nalgebra::DMatrix;
+
+use super::problem::{Schedule, SwitchingProblem};
+use crate::{Error, Result};
+
+/// Limits and tolerances of the switching-time optimizer, validated at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwitchConfig {
+    tolerance: f64,
+    max_iterations: usize,
+    max_continuation: usize,
+    time_tolerance: f64,
+    fd_step: f64,
+}
+
+impl Default for SwitchConfig {
+    /// Residual 1e-10, 50 Levenberg-Marquardt iterations per solve, 200
+    /// continuation steps, final time to 1e-9 s, relative difference step 1e-6.
+    fn default() -> Self {
+        Self { tolerance: 1e-10, max_iterations: 50, max_continuation: 200, time_tolerance: 1e-9, fd_step: 1e-6 }
+    }
+}
+
+impl SwitchConfig {
+    /// A configuration: terminal residual `tolerance` (Euclidean norm of C x(tf) - z(tf)),
+    /// `max_iterations` Levenberg-Marquardt iterations per feasibility solve,
+    /// `max_continuation` attempts to lower tf, final-time resolution `time_tolerance`
+    /// (seconds), and the relative step `fd_step` of the difference gradients used for
+    /// nonlinear dynamics.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-positive or non-finite tolerance or step, or a zero limit.
+    pub fn new(
+        tolerance: f64,
+        max_iterations: usize,
+        max_continuation: usize,
+        time_tolerance: f64,
+        fd_step: f64,
+    ) -> Result<Self> {
+        for (what, value) in [("tolerance", tolerance), ("time_tolerance", time_tolerance), ("fd_step", fd_step)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidParameter { what, value, reason: "must be positive and finite" });
+            }
+        }
+        for (what, value) in [("max_iterations", max_iterations), ("max_continuation", max_continuation)] {
+            if value == 0 {
+                return Err(Error::InvalidParameter { what, value: 0.0, reason: "must be at least 1" });
+            }
+        }
+        Ok(Self { tolerance, max_iterations, max_continuation, time_tolerance, fd_step })
+    }
+
+    /// Terminal residual tolerance.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+}
+
+/// The optimized schedule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwitchSolution<const M: usize> {
+    /// The best schedule found; its final time is the minimum time.
+    pub schedule: Schedule<M>,
+    /// Norm of the terminal residual at that schedule.
+    pub residual: f64,
+    /// Final time of the starting schedule.
+    pub start_final_time: f64,
+    /// Number of feasibility solves performed.
+    pub solves: usize,
+}
+
+impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
+    /// Moves the free switch durations so that the residual at the schedule's
+    /// own final time meets the tolerance (Levenberg-Marquardt, durations kept >= 0).
+    ///
+    /// # Errors
+    /// [`Error::Infeasible`] when the residual cannot be brought below the tolerance;
+    /// validation and integration errors.
+    pub fn solve_feasible(&self, schedule: &Schedule<M>, config: &SwitchConfig) -> Result<(Schedule<M>, f64)> {
+        self.validate(schedule)?;
+        let free = self.free_durations();
+        let mut current = schedule.clone();
+        let mut lin = self.linearize(&current, &free, config.fd_step)?;
+        let mut norm = lin.residual.norm();
+        let mut mu = 1e-3;
+        for _ in 0..config.max_iterations {
+            if norm <= config.tolerance || free.is_empty() {
+                break;
+            }
+            let jt = lin.jacobian.transpose();
+            let jtj = &jt * &lin.jacobian;
+            let g = &jt * &lin.residual;
+            let scale = jtj.diagonal().max().max(1e-300);
+            let mut improved = false;
+            while mu < 1e12 {
+                let damped = &jtj + DMatrix::from_diagonal(&jtj.diagonal().map(|d| mu * (d + 1e-9 * scale)));
+                let Some(chol) = damped.cholesky() else {
+                    mu *= 10.0;
+                    continue;
+                };
+                let step = chol.solve(&(-&g));
+                let mut trial = current.clone();
+                for (k, &(j, i)) in free.iter().enumerate() {
+                    let d = &mut trial.durations_mut()[j][i];
+                    *d = (*d + step[k]).max(0.0);
+                }
+                let trial_lin = self.linearize(&trial, &free, config.fd_step)?;
+                let trial_norm = trial_lin.residual.norm();
+                if trial_norm < norm {
+                    current = trial;
+                    lin = trial_lin;
+                    norm = trial_norm;
+                    mu = (mu / 3.0).max(1e-12);
+                    improved = true;
+                    break;
+                }
+                mu *= 4.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        if norm <= config.tolerance {
+            Ok((current, norm))
+        } else {
+            Err(Error::Infeasible { residual: norm, tolerance: config.tolerance })
+        }
+    }
+
+    /// Minimizes the final time. The start must be feasible (it is first
+    /// polished by [`SwitchingProblem::solve_feasible`] at its own final time);
+    /// tf is then lowered by a step that doubles after each success and halves
+    /// after each failure, until the step falls below the time tolerance or the
+    /// continuation limit is reached. Never returns a later final time than the start.
+    ///
+    /// # Errors
+    /// [`Error::Infeasible`] if the start cannot be made feasible; validation and integration errors.
+    pub fn minimize_time(&self, initial: &Schedule<M>, config: &SwitchConfig) -> Result<SwitchSolution<M>> {
+        let (mut best, mut residual) = self.solve_feasible(initial, config)?;
+        let start_final_time = initial.final_time();
+        let mut step = 0.05 * (best.final_time() - self.t0()).max(config.time_tolerance);
+        let mut solves = 1;
+        for _ in 0..config.max_continuation {
+            if step < config.time_tolerance {
+                break;
+            }
+            let tf = best.final_time() - step;
+            if tf < self.t0() {
+                step *= 0.5;
+                continue;
+            }
+            let mut trial = best.clone();
+            trial.set_final_time(tf);
+            // First-order prediction of the switch shift along the feasible path.
+            self.predict(&mut trial, &best, config)?;
+            solves += 1;
+            match self.solve_feasible(&trial, config) {
+                Ok((s, r)) => {
+                    best = s;
+                    residual = r;
+                    step *= 2.0;
+                }
+                Err(Error::Infeasible { .. }) => step *= 0.5,
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(SwitchSolution { schedule: best, residual, start_final_time, solves })
+    }
+
+    /// Shifts the free durations of `trial` (final time already lowered from `from`) by the
+    /// least-squares solution of J dd = -(dr/dtf) dtf, keeping them non-negative.
+    fn predict(&self, trial: &mut Schedule<M>, from: &Schedule<M>, config: &SwitchConfig) -> Result<()> {
+        let free = self.free_durations();
+        if free.is_empty() {
+            return Ok(());
+        }
+        let lin = self.linearize(from, &free, config.fd_step)?;
+        let x = self.terminal_state(from)?;
+        let dr_dtf = self.final_time_gradient(from, &x)?;
+        let dtf = trial.final_time() - from.final_time();
+        let rhs = DMatrix::from_column_slice(dr_dtf.len(), 1, (-dr_dtf * dtf).as_slice());
+        let svd = lin.jacobian.clone().svd(true, true);
+        if let Ok(dd) = svd.solve(&rhs, 1e-12) {
+            for (k, &(j, i)) in free.iter().enumerate() {
+                let d = &mut trial.durations_mut()[j][i];
+                *d = (*d + dd[k]).max(0.0);
+            }
+        }
+        Ok(())
+    }
+}
