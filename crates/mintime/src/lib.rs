@@ -32,3 +32,9 @@ mod switching;
 pub use switching::{
     Dynamics, InputChannel, Rhs, Schedule, SwitchConfig, SwitchSolution, SwitchingProblem, TargetFn, TerminalTarget,
 };
+mod target;
+pub use target::{FnTarget, SampledTarget, Target, ode_target};
+mod intercept;
+pub use intercept::{
+    DerivativeReading, FinalTimeReading, Intercept, InterceptConfig, ThesisConfig, ThesisIntercept, ThesisStep,
+};

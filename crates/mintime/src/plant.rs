@@ -1,6 +1,6 @@
 //! The bounded pitch plant J theta'' + B theta' = T, Tmin <= T <= Tmax (Eq. 2.1), and its arcs in closed form.
 
-use lti::{PitchModel, phi1, phi2};
+use lti::{PitchModel, phi1};
 use nalgebra::Vector2;
 
 use crate::error::finite;
@@ -150,12 +150,6 @@ impl PitchPlant {
         } else {
             -(-z).ln_1p() / self.decay_rate()
         }
-    }
-
-    /// The position gained per unit acceleration over an arc: t^2 phi_2(-a t).
-    #[inline]
-    pub(crate) fn position_integral(&self, t: f64) -> f64 {
-        t * t * phi2(-self.decay_rate() * t)
     }
 
     /// A bound on |x2| over every admissible trajectory from rate `rate0` for

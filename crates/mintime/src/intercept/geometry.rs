@@ -1,0 +1,195 @@
+//! The attacker's reachable set at a fixed final time, in closed form.
+//!
+//! From x0 at t0, the set R(T) of states reachable at t0 + T with Tmin <= u <= Tmax
+//! is convex and compact (a linear system with a convex control set). Its
+//! boundary consists of one-switch bang-bang trajectories, so:
+//!
+//! * membership: the rates reachable at T form [v_min(T), v_max(T)] (pure
+//!   arcs). For a rate z2 inside it, the switch time matching x2(T) = z2 is
+//!   unique for each sequence (dx2(T)/dt1 = e^{-a(T - t1)} (u_a - u_b)/J never
+//!   vanishes) and is given in closed form; the first-Tmax trajectory has the
+//!   largest angle p_hi of all admissible trajectories with that end rate and
+//!   the first-Tmin one the smallest p_lo (its rate profile is the pointwise
+//!   maximum, resp. minimum). So z is in R(T) iff p_lo <= z1 <= p_hi, and the
+//!   continuous gap G = max(z1 - p_hi, p_lo - z1) (extended outside the rate
+//!   range by the rate excess) is <= 0 exactly on R(T).
+//! * distance: for any unit vector lambda, lambda . z - h(lambda) <= dist(z, R(T)),
+//!   where h is the support function, attained by the bang-bang control
+//!   u = Tmax where lambda^T Phi(t0 + T - s) b > 0 (one switch at most).
+
+use nalgebra::Vector2;
+
+use crate::{Bang, PitchPlant};
+
+/// Membership gap of `z` in R(T): <= 0 iff inside; with the sequence that
+/// attains the nearer boundary and its switch time after t0.
+pub(crate) struct Gap {
+    pub(crate) gap: f64,
+    pub(crate) first: Bang,
+    pub(crate) switch_after: f64,
+}
+
+/// The switch time (after t0) of the sequence `first` whose rate at T equals z2, clamped to [0, T].
+fn matching_switch(plant: &PitchPlant, x0: &Vector2<f64>, first: Bang, horizon: f64, rate: f64) -> f64 {
+    let (ua, ub) = (plant.torque(first), plant.torque(first.other()));
+    let j = plant.inertia();
+    let decay = (-plant.decay_rate() * horizon).exp();
+    // x2(T) = e^{-aT} v0 + (ua (E(T) - E(t2)) + ub E(t2))/J with t2 = T - t1.
+    let e2 = (j * (rate - decay * x0[1]) - ua * plant.rate_integral(horizon)) / (ub - ua);
+    let coast = plant.rate_integral_inverse(e2.max(0.0));
+    horizon - coast.clamp(0.0, horizon)
+}
+
+pub(crate) fn gap(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, z: &Vector2<f64>) -> Gap {
+    let top = plant.arc(x0, Bang::Max, horizon);
+    let bottom = plant.arc(x0, Bang::Min, horizon);
+    if z[1] > top[1] {
+        return Gap { gap: (z[1] - top[1]) + (z[0] - top[0]).abs(), first: Bang::Max, switch_after: horizon };
+    }
+    if z[1] < bottom[1] {
+        return Gap { gap: (bottom[1] - z[1]) + (z[0] - bottom[0]).abs(), first: Bang::Min, switch_after: horizon };
+    }
+    let s_hi = matching_switch(plant, x0, Bang::Max, horizon, z[1]);
+    let s_lo = matching_switch(plant, x0, Bang::Min, horizon, z[1]);
+    let p_hi = plant.one_switch(x0, Bang::Max, s_hi, horizon)[0];
+    let p_lo = plant.one_switch(x0, Bang::Min, s_lo, horizon)[0];
+    let (above, below) = (z[0] - p_hi, p_lo - z[0]);
+    if above >= below {
+        Gap { gap: above, first: Bang::Max, switch_after: s_hi }
+    } else {
+        Gap { gap: below, first: Bang::Min, switch_after: s_lo }
+    }
+}
+
+/// The support point of R(T) in direction `lambda`: the bang-bang state maximizing lambda . x.
+fn support_point(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, lambda: &Vector2<f64>) -> Vector2<f64> {
+    // eta(sigma) = lambda^T Phi(sigma) b ~ lambda2 + (lambda1 - a lambda2) E(sigma), sigma = time to go.
+    let a = plant.decay_rate();
+    let slope = lambda[0] - a * lambda[1];
+    let end_sign = if lambda[1] != 0.0 { lambda[1] } else { slope };
+    let last = if end_sign > 0.0 { Bang::Max } else { Bang::Min };
+    let crossing = if slope != 0.0 { -lambda[1] / slope } else { -1.0 };
+    if crossing > 0.0 && crossing < plant.rate_integral(horizon) {
+        let to_go = plant.rate_integral_inverse(crossing).min(horizon);
+        plant.one_switch(x0, last.other(), horizon - to_go, horizon)
+    } else {
+        plant.arc(x0, last, horizon)
+    }
+}
+
+/// f(theta) = lambda . (z - x*(lambda)) and its slope df/dtheta = lambda_perp . (z - x*) (Danskin).
+fn support_gap(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, z: &Vector2<f64>, theta: f64) -> (f64, f64) {
+    let (s, c) = theta.sin_cos();
+    let lambda = Vector2::new(c, s);
+    let d = z - support_point(plant, x0, horizon, &lambda);
+    (lambda.dot(&d), Vector2::new(-s, c).dot(&d))
+}
+
+/// A lower bound on dist(z, R(T)): the maximum of f(theta) = lambda . z - h(lambda)
+/// over at most `evaluations` directions, starting at angle `theta`. Every
+/// direction gives a valid bound; when z is outside, f is unimodal on the arc
+/// where it is positive (its superlevel cones are convex), so a bracketed
+/// secant search on the slope finds the maximum, the true distance. Returns
+/// the best bound and its angle.
+pub(crate) fn distance_lower_bound(
+    plant: &PitchPlant,
+    x0: &Vector2<f64>,
+    horizon: f64,
+    z: &Vector2<f64>,
+    theta: f64,
+    evaluations: usize,
+) -> (f64, f64) {
+    let eval = |t: f64| support_gap(plant, x0, horizon, z, t);
+    let (mut a, (f_a, mut s_a)) = (theta, eval(theta));
+    let (mut best, mut best_theta) = (f_a, theta);
+    let mut used = 1;
+    let mut consider = |t: f64, f: f64| {
+        if f > best {
+            best = f;
+            best_theta = t;
+        }
+    };
+    // Expand in the uphill direction until the slope changes sign.
+    let mut step = 0.05f64.copysign(s_a);
+    let mut b = a;
+    let mut s_b = s_a;
+    while used < evaluations && s_b.signum() == s_a.signum() && s_a != 0.0 {
+        a = b;
+        s_a = s_b;
+        b = a + step;
+        let (f, s) = eval(b);
+        used += 1;
+        consider(b, f);
+        s_b = s;
+        step *= 2.0;
+        if step.abs() > std::f64::consts::PI {
+            break;
+        }
+    }
+    // Illinois secant on the slope inside [a, b].
+    let mut side = 0;
+    while used < evaluations && s_a.signum() != s_b.signum() && (b - a).abs() > 1e-15 {
+        let t = b - s_b * (b - a) / (s_b - s_a);
+        let t = if t.is_finite() && (t - a) * (t - b) < 0.0 { t } else { 0.5 * (a + b) };
+        let (f, s) = eval(t);
+        used += 1;
+        consider(t, f);
+        if s.signum() == s_b.signum() {
+            b = t;
+            s_b = s;
+            if side == 1 {
+                s_a *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = t;
+            s_a = s;
+            if side == -1 {
+                s_b *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    (best, best_theta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gap_sign_matches_brute_force_membership() {
+        // Sample the boundary densely and test points just inside and outside it.
+        let p = PitchPlant::new(1.0, 0.6, -0.8, 1.2).unwrap();
+        let x0 = Vector2::new(0.2, -0.3);
+        let horizon = 2.5;
+        for first in [Bang::Max, Bang::Min] {
+            for k in 1..40 {
+                let s = horizon * k as f64 / 40.0;
+                let b = p.one_switch(&x0, first, s, horizon);
+                let g = gap(&p, &x0, horizon, &b);
+                assert!(g.gap.abs() < 1e-12, "boundary point has gap {}", g.gap);
+                let out = if first == Bang::Max { 1e-6 } else { -1e-6 };
+                assert!(gap(&p, &x0, horizon, &(b + Vector2::new(out, 0.0))).gap > 0.0);
+                assert!(gap(&p, &x0, horizon, &(b - Vector2::new(out, 0.0))).gap < 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn lower_bound_never_exceeds_true_distance() {
+        let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+        let x0 = Vector2::zeros();
+        let z = Vector2::new(3.0, 0.5);
+        let (d, _) = distance_lower_bound(&p, &x0, 2.0, &z, 0.0, 20);
+        // Brute-force distance to the boundary curves.
+        let mut best = f64::INFINITY;
+        for first in [Bang::Max, Bang::Min] {
+            for k in 0..=20000 {
+                let b = p.one_switch(&x0, first, 2.0 * k as f64 / 20000.0, 2.0);
+                best = best.min((b - z).norm());
+            }
+        }
+        assert!(d <= best + 1e-9 && d > 0.99 * best, "bound {d}, distance {best}");
+    }
+}

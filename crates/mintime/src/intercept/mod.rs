@@ -1,0 +1,10 @@
+//! Intercept of a moving target with one switch: the thesis's Taylor iteration
+//! on the switch time (Eq. 2.11) and a robust solver that certifies the
+//! earliest intercept, over the shared closed-form arcs of [`crate::PitchPlant`].
+
+mod geometry;
+mod robust;
+mod thesis;
+
+pub use robust::{Intercept, InterceptConfig};
+pub use thesis::{DerivativeReading, FinalTimeReading, ThesisConfig, ThesisIntercept, ThesisStep};

@@ -1,0 +1,234 @@
+//! The robust earliest-intercept solver: a Lipschitz-certified scan over the
+//! final time, then a bracketed root of the membership gap.
+//!
+//! Let d(t) = dist(y(t), R(t - t0)) be the distance from the target to the
+//! attacker's reachable set. It is Lipschitz with constant
+//! L = sup|y'| + sup|x'| (the target moves at most sup|y'| per second, and the
+//! reachable set moves at most sup|x'| in Hausdorff distance, because every
+//! reachable state continues along some admissible trajectory and came from
+//! one). An intercept at t needs d(t) = 0. Given a lower bound D <= d(t) (from
+//! the support function), no intercept exists in [t, t + D/L): the scan steps
+//! by exactly that amount, so every skipped interval is certified. When the
+//! certified step falls below `min_step` the scan probes `min_step` ahead
+//! without a certificate; the result reports the total length of such probes
+//! (`uncertified`), within which only a contact shorter than `min_step` could
+//! hide. The first probe found inside R brackets the entry time, which is
+//! refined on the continuous membership gap by bisection with secant steps.
+//! At the entry time the target lies on the boundary of R, so it is met by a
+//! one-switch bang-bang control, and no intercept by any admissible control
+//! (one switch or more) exists earlier.
+
+use nalgebra::Vector2;
+
+use super::geometry::{distance_lower_bound, gap};
+use crate::error::finite;
+use crate::plant::finite_state;
+use crate::target::{Target, checked_state};
+use crate::{Bang, Error, PitchPlant, Result};
+
+/// Limits of the robust intercept solver, validated at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InterceptConfig {
+    horizon: f64,
+    min_step: f64,
+    time_tolerance: f64,
+    max_evaluations: usize,
+    support_iterations: usize,
+}
+
+impl InterceptConfig {
+    /// Searches final times in [t0, t0 + `horizon`] with defaults: uncertified
+    /// probes of 1e-6 s, final time to 1e-12 s, at most 10^6 evaluations,
+    /// 8 support-function evaluations per distance bound.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-positive or non-finite horizon.
+    pub fn new(horizon: f64) -> Result<Self> {
+        Self::with_limits(horizon, 1e-6, 1e-12, 1_000_000, 8)
+    }
+
+    /// A configuration with every limit given.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for non-positive or non-finite times, or zero counts.
+    pub fn with_limits(
+        horizon: f64,
+        min_step: f64,
+        time_tolerance: f64,
+        max_evaluations: usize,
+        support_iterations: usize,
+    ) -> Result<Self> {
+        for (what, value) in [("horizon", horizon), ("min_step", min_step), ("time_tolerance", time_tolerance)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidParameter { what, value, reason: "must be positive and finite" });
+            }
+        }
+        for (what, value) in [("max_evaluations", max_evaluations), ("support_iterations", support_iterations)] {
+            if value == 0 {
+                return Err(Error::InvalidParameter { what, value: 0.0, reason: "must be at least 1" });
+            }
+        }
+        Ok(Self { horizon, min_step, time_tolerance, max_evaluations, support_iterations })
+    }
+
+    /// The search horizon, in seconds after t0.
+    pub fn horizon(&self) -> f64 {
+        self.horizon
+    }
+}
+
+/// The earliest intercept found by [`PitchPlant::earliest_intercept`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intercept {
+    /// The extreme applied first.
+    pub first: Bang,
+    /// Absolute switch time t1 (equal to `final_time` when no switch is needed).
+    pub switch_time: f64,
+    /// Absolute intercept time tf.
+    pub final_time: f64,
+    /// |x(tf) - y(tf)| of the returned control.
+    pub miss: f64,
+    /// No admissible control meets the target anywhere in [t0, `certified_until`)
+    /// except possibly inside the `uncertified` probes.
+    pub certified_until: f64,
+    /// Total length of the scan probes taken without a certificate, in seconds.
+    pub uncertified: f64,
+    /// Number of target evaluations used.
+    pub evaluations: usize,
+}
+
+impl PitchPlant {
+    /// The earliest time at which the attacker, starting at `x0` at `t0`, can
+    /// match the target's angle and rate with at most one switch, searched in
+    /// [t0, t0 + horizon] (see the module documentation for the certificate).
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteValue`] for a bad start; [`Error::TargetNotFinite`],
+    /// [`Error::OutsideTargetDomain`] for a bad target; [`Error::NoIntercept`]
+    /// when the scan reaches the horizon; [`Error::ScanBudget`] when the
+    /// evaluation budget runs out first.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector2;
+    /// use mintime::{FnTarget, InterceptConfig, PitchPlant};
+    /// // A fixed target point is intercepted at its minimum time.
+    /// let plant = PitchPlant::new(1.0, 0.0, -1.0, 1.0)?;
+    /// let target = FnTarget::new(|_| Vector2::new(0.0, 0.0), 0.0)?;
+    /// let hit = plant.earliest_intercept(0.0, &Vector2::new(1.0, 0.0), &target, &InterceptConfig::new(10.0)?)?;
+    /// assert!((hit.final_time - 2.0).abs() < 1e-9 && hit.miss < 1e-9);
+    /// # Ok::<(), mintime::Error>(())
+    /// ```
+    pub fn earliest_intercept<T: Target + ?Sized>(
+        &self,
+        t0: f64,
+        x0: &Vector2<f64>,
+        target: &T,
+        config: &InterceptConfig,
+    ) -> Result<Intercept> {
+        finite("t0", t0)?;
+        finite_state("x0", x0)?;
+        let end = t0 + config.horizon;
+        let lipschitz = target.speed_bound(t0, end) + self.speed_bound(x0[1], config.horizon);
+        finite("target speed bound", lipschitz)?;
+        let mut evaluations = 1;
+        let z0 = checked_state(target, t0)?;
+        if z0 == *x0 {
+            return Ok(Intercept {
+                first: Bang::Max,
+                switch_time: t0,
+                final_time: t0,
+                miss: 0.0,
+                certified_until: t0,
+                uncertified: 0.0,
+                evaluations,
+            });
+        }
+        let d0 = z0 - x0;
+        let mut theta = d0[1].atan2(d0[0]);
+        let mut closest = (z0 - x0).norm();
+        let mut uncertified = 0.0;
+        let (mut t, mut z, mut g_t) = (t0, z0, gap(self, x0, 0.0, &z0).gap);
+        loop {
+            // Step from t by the certified amount D/L, or probe min_step ahead.
+            let (bound, angle) = distance_lower_bound(self, x0, t - t0, &z, theta, config.support_iterations);
+            theta = angle;
+            closest = closest.min(bound.max(0.0));
+            if t >= end {
+                return Err(Error::NoIntercept { start: t0, end, closest_distance: closest });
+            }
+            let certified = if lipschitz > 0.0 { bound / lipschitz } else { f64::INFINITY };
+            let step = if certified >= config.min_step { certified } else { config.min_step };
+            let next = (t + step).min(end);
+            if step > certified {
+                uncertified += next - t;
+            }
+            evaluations += 1;
+            if evaluations > config.max_evaluations {
+                return Err(Error::ScanBudget { limit: config.max_evaluations, certified_until: t });
+            }
+            let z_next = checked_state(target, next)?;
+            let g_next = gap(self, x0, next - t0, &z_next).gap;
+            if g_next <= 0.0 {
+                return self.refine(t0, x0, target, config, (t, g_t), (next, g_next), uncertified, evaluations);
+            }
+            (t, z, g_t) = (next, z_next, g_next);
+        }
+    }
+
+    /// Bisection with secant (Illinois) steps on the membership gap over [lo, hi],
+    /// gap(lo) > 0 >= gap(hi).
+    #[allow(clippy::too_many_arguments)]
+    fn refine<T: Target + ?Sized>(
+        &self,
+        t0: f64,
+        x0: &Vector2<f64>,
+        target: &T,
+        config: &InterceptConfig,
+        (mut lo, mut g_lo): (f64, f64),
+        (mut hi, mut g_hi): (f64, f64),
+        uncertified: f64,
+        mut evaluations: usize,
+    ) -> Result<Intercept> {
+        let certified_until = lo;
+        let mut side = 0;
+        while hi - lo > config.time_tolerance && evaluations < config.max_evaluations {
+            let secant = hi - g_hi * (hi - lo) / (g_hi - g_lo);
+            let mid = 0.5 * (lo + hi);
+            let t = if secant > lo && secant < hi && secant.is_finite() { secant } else { mid };
+            evaluations += 1;
+            let z = checked_state(target, t)?;
+            let g = gap(self, x0, t - t0, &z).gap;
+            if g > 0.0 {
+                lo = t;
+                g_lo = g;
+                if side == -1 {
+                    g_hi *= 0.5;
+                }
+                side = -1;
+            } else {
+                hi = t;
+                g_hi = g;
+                if side == 1 {
+                    g_lo *= 0.5;
+                }
+                side = 1;
+            }
+            if g == 0.0 {
+                break;
+            }
+        }
+        let z = checked_state(target, hi)?;
+        let g = gap(self, x0, hi - t0, &z);
+        let end = self.one_switch(x0, g.first, g.switch_after, hi - t0);
+        Ok(Intercept {
+            first: g.first,
+            switch_time: t0 + g.switch_after,
+            final_time: hi,
+            miss: (end - z).norm(),
+            certified_until,
+            uncertified,
+            evaluations,
+        })
+    }
+}

@@ -1,0 +1,297 @@
+//! Moving targets for the intercept solvers: a closure with a declared speed
+//! bound, tabulated samples (linear or cubic Hermite interpolation), or an
+//! ODE integrated by RK4 as the thesis does.
+//!
+//! A target is a state y(t) = (angle, rate) in the attacker's phase plane
+//! (y1 = phi, y2 = phi' in Figure 3). The robust solver also needs a bound on
+//! the target's speed |y'(t)| over the search window: it turns sampled
+//! distances into a certificate that no intercept was skipped.
+
+use std::ops::ControlFlow;
+
+use lti::{TimeGrid, integrate};
+use nalgebra::Vector2;
+
+use crate::error::finite;
+use crate::{Error, Result};
+
+/// A target trajectory in the phase plane.
+pub trait Target {
+    /// The target state (y1, y2) at time `t`. May return non-finite values;
+    /// the solvers turn them into [`Error::TargetNotFinite`].
+    fn state(&self, t: f64) -> Vector2<f64>;
+
+    /// An upper bound on the Euclidean speed |y'(t)| for t in [start, end].
+    fn speed_bound(&self, start: f64, end: f64) -> f64;
+
+    /// The time span on which the target is defined.
+    fn domain(&self) -> (f64, f64) {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    }
+}
+
+/// Evaluates a target and checks the result is finite and inside the domain.
+pub(crate) fn checked_state<T: Target + ?Sized>(target: &T, t: f64) -> Result<Vector2<f64>> {
+    let (start, end) = target.domain();
+    if t < start || t > end {
+        return Err(Error::OutsideTargetDomain { time: t, start, end });
+    }
+    let y = target.state(t);
+    for component in 0..2 {
+        if !y[component].is_finite() {
+            return Err(Error::TargetNotFinite { time: t, component, value: y[component] });
+        }
+    }
+    Ok(y)
+}
+
+/// A target given as a closure t -> (y1, y2), with a caller-declared bound on
+/// its speed |y'| (the certificate of the robust solver is only as good as this bound).
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector2;
+/// // A target drifting at constant rate 0.2 rad/s from 1 rad.
+/// let target = mintime::FnTarget::new(|t: f64| Vector2::new(1.0 + 0.2 * t, 0.2), 0.2)?;
+/// # Ok::<(), mintime::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct FnTarget<F> {
+    function: F,
+    speed: f64,
+}
+
+impl<F: Fn(f64) -> Vector2<f64>> FnTarget<F> {
+    /// A closure target whose speed never exceeds `speed_bound`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a negative or non-finite bound.
+    pub fn new(function: F, speed_bound: f64) -> Result<Self> {
+        if !(speed_bound.is_finite() && speed_bound >= 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "speed_bound",
+                value: speed_bound,
+                reason: "must be finite and >= 0",
+            });
+        }
+        Ok(Self { function, speed: speed_bound })
+    }
+}
+
+impl<F: Fn(f64) -> Vector2<f64>> Target for FnTarget<F> {
+    fn state(&self, t: f64) -> Vector2<f64> {
+        (self.function)(t)
+    }
+
+    fn speed_bound(&self, _start: f64, _end: f64) -> f64 {
+        self.speed
+    }
+}
+
+/// A tabulated target: states at strictly increasing times, interpolated
+/// linearly or, when rates are given, by cubic Hermite polynomials. The speed
+/// bound is exact for the interpolant (the maximum of |p'| on each piece).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledTarget {
+    times: Vec<f64>,
+    states: Vec<Vector2<f64>>,
+    rates: Option<Vec<Vector2<f64>>>,
+    /// Per piece, the bound on |p'| over the piece.
+    piece_speed: Vec<f64>,
+}
+
+impl SampledTarget {
+    /// Linear interpolation of `states` at `times`.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`], [`Error::InvalidParameter`] for fewer than 2 samples,
+    /// [`Error::NonFiniteValue`], [`Error::SamplesNotIncreasing`].
+    pub fn linear(times: Vec<f64>, states: Vec<Vector2<f64>>) -> Result<Self> {
+        Self::build(times, states, None)
+    }
+
+    /// Cubic Hermite interpolation of `states` with derivatives `rates` at `times`.
+    ///
+    /// # Errors
+    /// As [`SampledTarget::linear`].
+    pub fn hermite(times: Vec<f64>, states: Vec<Vector2<f64>>, rates: Vec<Vector2<f64>>) -> Result<Self> {
+        Self::build(times, states, Some(rates))
+    }
+
+    fn build(times: Vec<f64>, states: Vec<Vector2<f64>>, rates: Option<Vec<Vector2<f64>>>) -> Result<Self> {
+        if times.len() != states.len() {
+            return Err(Error::LengthMismatch { what: "target states", expected: times.len(), found: states.len() });
+        }
+        if let Some(r) = &rates
+            && r.len() != times.len()
+        {
+            return Err(Error::LengthMismatch { what: "target rates", expected: times.len(), found: r.len() });
+        }
+        if times.len() < 2 {
+            return Err(Error::InvalidParameter {
+                what: "sample count",
+                value: times.len() as f64,
+                reason: "need at least 2",
+            });
+        }
+        for (k, &t) in times.iter().enumerate() {
+            finite("sample time", t)?;
+            if k > 0 && t <= times[k - 1] {
+                return Err(Error::SamplesNotIncreasing { index: k, time: t, previous: times[k - 1] });
+            }
+        }
+        for y in states.iter().chain(rates.iter().flatten()) {
+            finite("target sample", y[0])?;
+            finite("target sample", y[1])?;
+        }
+        let mut s = Self { times, states, rates, piece_speed: Vec::new() };
+        s.piece_speed = (0..s.times.len() - 1).map(|k| s.piece_bound(k)).collect();
+        Ok(s)
+    }
+
+    /// The sample times.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The sampled states.
+    pub fn states(&self) -> &[Vector2<f64>] {
+        &self.states
+    }
+
+    /// Index of the piece containing t (clamped to the table).
+    fn piece(&self, t: f64) -> usize {
+        let k = self.times.partition_point(|&s| s <= t);
+        k.saturating_sub(1).min(self.times.len() - 2)
+    }
+
+    /// max |p'| over piece k: each component's derivative is a quadratic in the
+    /// local coordinate, maximized at the ends or at its vertex.
+    fn piece_bound(&self, k: usize) -> f64 {
+        let h = self.times[k + 1] - self.times[k];
+        let (y0, y1) = (self.states[k], self.states[k + 1]);
+        let slope = (y1 - y0) / h;
+        let Some(rates) = &self.rates else {
+            return slope.norm();
+        };
+        let (m0, m1) = (rates[k], rates[k + 1]);
+        let mut sq = 0.0;
+        for c in 0..2 {
+            // p'(s) = A s^2 + B s + C on s in [0, 1].
+            let a = -6.0 * slope[c] + 3.0 * m0[c] + 3.0 * m1[c];
+            let b = 6.0 * slope[c] - 4.0 * m0[c] - 2.0 * m1[c];
+            let q = |s: f64| (a * s + b) * s + m0[c];
+            let mut m = q(0.0).abs().max(q(1.0).abs());
+            if a != 0.0 {
+                let v = -b / (2.0 * a);
+                if (0.0..=1.0).contains(&v) {
+                    m = m.max(q(v).abs());
+                }
+            }
+            sq += m * m;
+        }
+        sq.sqrt()
+    }
+}
+
+impl Target for SampledTarget {
+    fn state(&self, t: f64) -> Vector2<f64> {
+        let k = self.piece(t);
+        let h = self.times[k + 1] - self.times[k];
+        let s = (t - self.times[k]) / h;
+        let (y0, y1) = (self.states[k], self.states[k + 1]);
+        match &self.rates {
+            None => y0 + (y1 - y0) * s,
+            Some(r) => {
+                let s2 = s * s;
+                let s3 = s2 * s;
+                let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+                let h10 = s3 - 2.0 * s2 + s;
+                let h01 = -2.0 * s3 + 3.0 * s2;
+                let h11 = s3 - s2;
+                y0 * h00 + r[k] * (h10 * h) + y1 * h01 + r[k + 1] * (h11 * h)
+            }
+        }
+    }
+
+    fn speed_bound(&self, start: f64, end: f64) -> f64 {
+        let (a, b) = (self.piece(start), self.piece(end));
+        self.piece_speed[a..=b].iter().copied().fold(0.0, f64::max)
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], self.times[self.times.len() - 1])
+    }
+}
+
+/// Integrates a target ODE y' = f(t, y) by RK4 with step `dt` from `y0` at `t0`
+/// for `steps` steps, as the thesis does for its example (step 0.1 s), and
+/// returns the samples with cubic Hermite interpolation (rates f(t_k, y_k)).
+///
+/// # Errors
+/// The grid and divergence errors of `lti` (a target that blows up names the
+/// step), and [`SampledTarget::hermite`]'s errors.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector2;
+/// use mintime::Target;
+/// // y1' = -y1 + 5, y2' = 0 from (0, 0.5): y1 = 5 (1 - e^{-t}).
+/// let f = |_t: f64, y: &Vector2<f64>| Vector2::new(-y[0] + 5.0, 0.0);
+/// let target = mintime::ode_target(f, 0.0, Vector2::new(0.0, 0.5), 0.1, 30)?;
+/// assert!((target.state(3.0)[0] - 5.0 * (1.0 - (-3f64).exp())).abs() < 1e-5);
+/// # Ok::<(), mintime::Error>(())
+/// ```
+pub fn ode_target<F>(f: F, t0: f64, y0: Vector2<f64>, dt: f64, steps: usize) -> Result<SampledTarget>
+where
+    F: Fn(f64, &Vector2<f64>) -> Vector2<f64>,
+{
+    let grid = TimeGrid::from_steps(t0, dt, steps)?;
+    let mut times = Vec::with_capacity(steps + 1);
+    let mut states = Vec::with_capacity(steps + 1);
+    let mut rhs = |t: f64, y: &Vector2<f64>| f(t, y);
+    integrate(&grid, &y0, &mut rhs, |k, t, y| {
+        times.push(grid.time(k).max(t));
+        states.push(*y);
+        ControlFlow::Continue(())
+    })?;
+    let rates = times.iter().zip(&states).map(|(&t, y)| f(t, y)).collect();
+    SampledTarget::hermite(times, states, rates)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn hermite_reproduces_cubics_and_bounds_speed() {
+        // y1 = t^3, y2 = t: Hermite is exact on cubics.
+        let times: Vec<f64> = (0..=4).map(|k| k as f64 * 0.5).collect();
+        let states = times.iter().map(|&t| Vector2::new(t * t * t, t)).collect();
+        let rates = times.iter().map(|&t| Vector2::new(3.0 * t * t, 1.0)).collect();
+        let s = SampledTarget::hermite(times, states, rates).unwrap();
+        assert_relative_eq!(s.state(1.3), Vector2::new(1.3f64.powi(3), 1.3), epsilon = 1e-12);
+        // |y'| = sqrt(9 t^4 + 1) <= its value at t = 2.
+        assert_relative_eq!(s.speed_bound(0.0, 2.0), (9.0f64 * 16.0 + 1.0).sqrt(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn bad_samples() {
+        let v = Vector2::zeros();
+        assert!(matches!(SampledTarget::linear(vec![0.0, 0.0], vec![v, v]), Err(Error::SamplesNotIncreasing { .. })));
+        assert!(matches!(SampledTarget::linear(vec![0.0], vec![v]), Err(Error::InvalidParameter { .. })));
+        assert!(matches!(SampledTarget::linear(vec![0.0, 1.0], vec![v]), Err(Error::LengthMismatch { .. })));
+        let nan = Vector2::new(f64::NAN, 0.0);
+        assert!(matches!(SampledTarget::linear(vec![0.0, 1.0], vec![v, nan]), Err(Error::NonFiniteValue { .. })));
+        assert!(FnTarget::new(|_| v, -1.0).is_err());
+    }
+
+    #[test]
+    fn blowing_up_ode_is_an_error() {
+        // The thesis's y2' = -2 y2^2 + 24 y2 - 70 below its unstable rest point 5 blows up.
+        let f = |_t: f64, y: &Vector2<f64>| Vector2::new(-y[0] + 5.0, -2.0 * y[1] * y[1] + 24.0 * y[1] - 70.0);
+        let r = ode_target(f, 0.0, Vector2::new(0.0, 4.0), 0.1, 100);
+        assert!(matches!(r, Err(Error::Lti(lti::Error::Diverged { .. }))));
+    }
+}
