@@ -1,1 +1,43 @@
-//! placeholder
+//! The F-8 Crusader model of Chapter IV of the digital pilot thesis: the
+//! sixth-order linear model of Eq. 4.1 (yaw rate, bank angle, yaw angle,
+//! pitch rate, velocity, pitch angle; roll-rate and angle-of-attack-rate
+//! inputs), the chapter's input limits (|u1| <= pi/2 rad/s, |u2| <= 0.05
+//! rad/s, saturated or rejected by an explicit [`LimitPolicy`]), the trim
+//! (700 ft/s along x at 12,000 ft), body-to-earth kinematics for
+//! coordinated, sideslip-free flight, and the x-plane phase plane of
+//! Figures 11 to 13 with its reachable region.
+//!
+//! The thesis leaves the units and the meaning of some states open; every
+//! choice is a [`Readings`] option (see the [`readings`] module), never a
+//! silent assumption.
+//!
+//! # Example
+//! ```
+//! use f8::{F8Model, Readings, Schedule, fly};
+//!
+//! // The chapter's Figure 13 schedule on u2, flown under the default reading
+//! // (x5 a perturbation about 700 ft/s, radians, gamma = pitch angle).
+//! let model = F8Model::thesis(Readings::default());
+//! let schedule = Schedule::pulse_coast_pulse(0.05, 0.5, 2.9)?;
+//! let flight = fly(&model, &schedule, 4.5, 0.01)?;
+//! let end = flight.last();
+//! assert!((end.time - 4.5).abs() < 1e-12);
+//! assert!(end.position.iter().all(|p| p.is_finite()));
+//! # Ok::<(), f8::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod flight;
+pub mod kinematics;
+mod model;
+pub mod phase_plane;
+pub mod readings;
+
+pub use error::{Error, Result};
+pub use flight::{Flight, Sample, Schedule, fly, fly_feedback, fly_from, track};
+pub use model::{
+    BANK, BodyState, F8Model, Input, InputLimits, LimitPolicy, PITCH, PITCH_RATE, Trim, VELOCITY, YAW, YAW_RATE,
+    eq_4_1_a, eq_4_1_b,
+};
+pub use readings::{Airspeed, AngleUnit, FlightPath, InputUnit, Readings};

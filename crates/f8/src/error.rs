@@ -1,0 +1,89 @@
+//! The error type of the `f8` crate.
+
+/// Everything that can go wrong in `f8`: bad parameters caught at
+/// construction, commands outside the chapter's input limits, and numerical
+/// failures of the crates below.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// An error of the `lti` crate (integration, exponentials, grids).
+    #[error(transparent)]
+    Lti(#[from] lti::Error),
+    /// A commanded input is NaN or infinite.
+    #[error("input {input} = {value} is not finite")]
+    NonFiniteInput {
+        /// Which input (`"u1 roll rate"` or `"u2 angle-of-attack rate"`).
+        input: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A state component is NaN or infinite.
+    #[error("state component {component} = {value} is not finite")]
+    NonFiniteState {
+        /// Index of the component (0-based: 0 is x1, the yaw rate).
+        component: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// An input limit that is not a positive finite number.
+    #[error("limit on {input} = {value} must be positive and finite")]
+    LimitNotPositive {
+        /// Which input the limit bounds.
+        input: &'static str,
+        /// The offending limit.
+        value: f64,
+    },
+    /// A command outside its limit under [`crate::LimitPolicy::Reject`].
+    #[error("input {input} = {value} exceeds its limit {limit} in magnitude")]
+    InputOutOfLimits {
+        /// Which input.
+        input: &'static str,
+        /// The commanded value (rad/s).
+        value: f64,
+        /// The limit it exceeds (rad/s).
+        limit: f64,
+    },
+    /// A text naming a reading of Eq. 4.1 that this crate does not know.
+    #[error("unknown {what} reading {found:?}; expected one of {expected}")]
+    UnknownReading {
+        /// Which reading (for example `"airspeed"`).
+        what: &'static str,
+        /// The text given.
+        found: String,
+        /// The accepted spellings, comma separated.
+        expected: &'static str,
+    },
+    /// A trim parameter (airspeed, altitude) outside its admissible range.
+    #[error("trim {what} = {value} is invalid: {reason}")]
+    InvalidTrim {
+        /// Which parameter.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What it must satisfy.
+        reason: &'static str,
+    },
+    /// A duration, horizon or step that is negative, zero where it may not be, or not finite.
+    #[error("{what} = {value} must be {requirement}")]
+    InvalidTime {
+        /// Which time quantity.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// A configuration count (samples, grid points) that is zero or too large.
+    #[error("{what} = {value} must be {requirement}")]
+    InvalidCount {
+        /// Which count.
+        what: &'static str,
+        /// The offending value.
+        value: usize,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+}
+
+/// `Result` with this crate's [`Error`] as the default error.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
