@@ -1,4 +1,76 @@
-//! The digital pilot: estimator, control selector and neuromuscular stage flying engagements against targets.
+//! The digital pilot of the thesis's Figure 1: an estimator that predicts the
+//! target's trajectory from noisy observations, a control selector that picks
+//! the attacker's controls to intercept it, and a neuromuscular stage that
+//! adds the human's delay, lag and noise before the controls reach the
+//! aircraft; and the closed-loop engagement that flies them against targets.
 //!
-//! This crate is being built; see its issue. It declares its purpose only.
+//! - [`Estimator`]: a Kalman filter on the line-of-sight angle, rate and
+//!   acceleration, with observation noise as a noise-to-signal ratio and an
+//!   observation delay, and a [`Prediction`] of the whole future trajectory
+//!   with its covariance.
+//! - [`Selector`]: the trait every pilot implements; [`LinearPilot`] holds
+//!   the two naive pilots of Figure 2's argument (line-of-sight angle only;
+//!   angle and rate) and a tracker on the whole estimate.
+//! - [`Neuromuscular`]: reaction delay, motor noise, neuromotor lag, an
+//!   optional second-order filter and the plant's input limits, with the
+//!   defaults of Kleinman, Baron and Levison's optimal-control model.
+//! - [`Engagement`]: the loop at a fixed step against a [`Target`], with
+//!   [`Outcome`] metrics and seeded, parallel, bit-reproducible
+//!   [`Engagement::monte_carlo`] runs with Wilson intervals.
+//! - [`scenario`]: engagements described in TOML text.
+//!
+//! Everything is a value with an explicit configuration; nothing reads files
+//! or the environment.
+//!
+//! # Example
+//! ```
+//! use director::{
+//!     Engagement, EngagementSettings, EstimatorConfig, InputLimits, LinearLaw, LinearPilot, Manoeuvre,
+//!     NeuromuscularConfig, PitchPlant, PursuitGains, Target,
+//! };
+//!
+//! // The Chapter II pitch model (J = B = 1, |T| <= 1) against a target
+//! // drifting across the line of sight at 0.1 rad/s.
+//! let model = lti::PitchModel::new(1.0, 1.0)?;
+//! let plant = PitchPlant::new(model, InputLimits::symmetric(1.0)?, 0.0, 0.0)?;
+//! let target = Target::Angular { angle: 0.2, rate: 0.1, manoeuvre: Manoeuvre::None };
+//! let engagement = Engagement::new(
+//!     EngagementSettings::default(),
+//!     plant,
+//!     target,
+//!     EstimatorConfig::default(),
+//!     NeuromuscularConfig::default(),
+//! )?;
+//! let pilot = LinearPilot::new(LinearLaw::FullEstimate, model, PursuitGains::default());
+//! let outcome = engagement.run(&pilot, 7, 0, false)?;
+//! assert!(outcome.intercepted());
+//! // The same seed gives the same engagement, bit for bit.
+//! assert_eq!(engagement.run(&pilot, 7, 0, false)?, outcome);
+//! # Ok::<(), director::Error>(())
+//! ```
 #![deny(missing_docs)]
+
+mod delay;
+mod engagement;
+mod error;
+mod estimator;
+mod metrics;
+mod neuromuscular;
+mod noise;
+mod plant;
+pub mod scenario;
+mod selector;
+mod target;
+
+pub use delay::DelayLine;
+pub use engagement::{Engagement, EngagementSettings, MonteCarlo, summarize};
+pub use error::{Error, Result};
+pub use estimator::{
+    Estimator, EstimatorConfig, EstimatorSettings, Observation, Prediction, TargetModel, check_observation,
+};
+pub use metrics::{Outcome, Trace, Turn, wilson_interval};
+pub use neuromuscular::{InputLimits, Neuromuscular, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
+pub use noise::NoiseRatio;
+pub use plant::{PitchPlant, Plant};
+pub use selector::{LinearLaw, LinearPilot, Pilot, PursuitGains, Selector, SelectorInput};
+pub use target::{Manoeuvre, Target};

@@ -1,0 +1,141 @@
+//! The error type of the `director` crate.
+
+/// Everything that can go wrong in `director`: bad parameters caught at
+/// construction, malformed scenarios, and failures of the crates below.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A scalar parameter is NaN or infinite.
+    #[error("{what} = {value} is not finite")]
+    NonFinite {
+        /// Which parameter.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter outside its admissible range.
+    #[error("{what} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What the parameter must satisfy.
+        reason: &'static str,
+    },
+    /// A delay or period that is not a whole number of simulation steps.
+    #[error("{what} = {value} s is not a whole number of steps of dt = {dt} s")]
+    NotMultipleOfStep {
+        /// Which duration.
+        what: &'static str,
+        /// The duration.
+        value: f64,
+        /// The simulation step.
+        dt: f64,
+    },
+    /// A count (samples, steps) that is zero or too large.
+    #[error("{what} = {value} is invalid: {reason}")]
+    InvalidCount {
+        /// Which count.
+        what: &'static str,
+        /// The offending count.
+        value: u64,
+        /// What it must satisfy.
+        reason: &'static str,
+    },
+    /// A scenario names a kind (plant, pilot, target, geometry) this crate does not know.
+    #[error("{field} = \"{found}\" is unknown; expected one of {}", expected.join(", "))]
+    UnknownKind {
+        /// The scenario field, for example `pilot.kind`.
+        field: &'static str,
+        /// What the scenario said.
+        found: String,
+        /// The kinds that exist.
+        expected: &'static [&'static str],
+    },
+    /// A scenario field that the chosen kind requires is absent.
+    #[error("{field} is required when {context}")]
+    MissingField {
+        /// The missing field, for example `target.acceleration`.
+        field: &'static str,
+        /// Why it is required, for example `target.kind = "crossing"`.
+        context: &'static str,
+    },
+    /// The scenario text is not valid TOML or does not fit the scenario schema.
+    #[error("scenario line {line}, field `{field}`: {message}")]
+    ScenarioSyntax {
+        /// 1-based line of the problem (0 when the parser gave no position).
+        line: usize,
+        /// The dotted key at that line, for example `plant.inertia` (the
+        /// table name for a table header, empty when unknown).
+        field: String,
+        /// The parser's message, which names the field.
+        message: String,
+    },
+    /// An error in one section of a scenario, with the section named.
+    #[error("[{section}] {source}")]
+    InSection {
+        /// The scenario table, for example `neuromuscular`.
+        section: &'static str,
+        /// What went wrong there.
+        source: Box<Error>,
+    },
+    /// The simulation produced a non-finite value.
+    #[error("engagement diverged at t = {time} s: {what} = {value}")]
+    Diverged {
+        /// Time of the first non-finite value.
+        time: f64,
+        /// Which quantity.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An error from the `lti` crate.
+    #[error(transparent)]
+    Lti(#[from] lti::Error),
+}
+
+/// `Result` with this crate's [`Error`] as the default error.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// `value` if finite, else [`Error::NonFinite`].
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() { Ok(value) } else { Err(Error::NonFinite { what, value }) }
+}
+
+/// `value` if finite and >= 0.
+pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64> {
+    finite(what, value)?;
+    if value < 0.0 {
+        return Err(Error::InvalidParameter { what, value, reason: "must be non-negative" });
+    }
+    Ok(value)
+}
+
+/// `value` if finite and > 0.
+pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64> {
+    finite(what, value)?;
+    if value <= 0.0 {
+        return Err(Error::InvalidParameter { what, value, reason: "must be positive" });
+    }
+    Ok(value)
+}
+
+/// The whole number of steps of `dt` in `value`, or [`Error::NotMultipleOfStep`].
+pub(crate) fn whole_steps(what: &'static str, value: f64, dt: f64) -> Result<usize> {
+    non_negative(what, value)?;
+    let ratio = value / dt;
+    let n = ratio.round();
+    if (ratio - n).abs() > 1e-6 * ratio.max(1.0) || n > 1e9 {
+        return Err(Error::NotMultipleOfStep { what, value, dt });
+    }
+    // `n` is a non-negative whole number below 1e9, so the cast is exact.
+    Ok(n as usize)
+}
+
+impl Error {
+    /// Wraps `self` as an error in the scenario table `section`.
+    pub(crate) fn in_section(self, section: &'static str) -> Self {
+        Error::InSection { section, source: Box::new(self) }
+    }
+}

@@ -1,0 +1,108 @@
+//! The whole loop: reproducible bit for bit from its seed, independent of the
+//! thread count, and the neuromuscular stage as a pure delay when it is one.
+
+use director::{
+    Engagement, EngagementSettings, EstimatorConfig, EstimatorSettings, InputLimits, LinearLaw, LinearPilot, Manoeuvre,
+    Neuromuscular, NeuromuscularConfig, NeuromuscularSettings, PitchPlant, PursuitGains, Target, Turn,
+};
+
+fn model() -> lti::PitchModel {
+    lti::PitchModel::new(1.0, 1.0).expect("J = B = 1 is a valid pitch model")
+}
+
+fn random_engagement() -> Engagement<PitchPlant> {
+    let limits = InputLimits::symmetric(1.0).expect("unit limits are valid");
+    let plant = PitchPlant::new(model(), limits, 0.0, 0.0).expect("a plant at rest is valid");
+    let target =
+        Target::Angular { angle: 0.3, rate: -0.1, manoeuvre: Manoeuvre::GaussMarkov { std: 0.2, time_constant: 1.0 } };
+    let settings = EngagementSettings { duration: 4.0, ..Default::default() };
+    Engagement::new(settings, plant, target, EstimatorConfig::default(), NeuromuscularConfig::default())
+        .expect("the default engagement is valid")
+}
+
+fn pilot() -> LinearPilot {
+    LinearPilot::new(LinearLaw::FullEstimate, model(), PursuitGains::default())
+}
+
+#[test]
+fn one_engagement_is_reproducible_bit_for_bit() {
+    let e = random_engagement();
+    let a = e.run(&pilot(), 11, 3, true).unwrap();
+    let b = e.run(&pilot(), 11, 3, true).unwrap();
+    // Debug prints every f64 in its shortest round-trip form: equal text is equal bits.
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    let other = e.run(&pilot(), 11, 4, true).unwrap();
+    assert_ne!(format!("{a:?}"), format!("{other:?}"), "another sample must see other noise");
+}
+
+#[test]
+fn monte_carlo_is_independent_of_thread_count() {
+    let e = random_engagement();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let three = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+    let a = one.install(|| e.monte_carlo(&pilot(), 24, 5).unwrap());
+    let b = three.install(|| e.monte_carlo(&pilot(), 24, 5).unwrap());
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_eq!(a.samples, 24);
+    assert!(a.interval.0 <= a.probability && a.probability <= a.interval.1);
+}
+
+#[test]
+fn reaction_delay_alone_shifts_the_command() {
+    let cfg = NeuromuscularConfig::new(NeuromuscularSettings { reaction_delay: 0.2, ..NeuromuscularSettings::ideal() })
+        .unwrap();
+    let mut hand = Neuromuscular::new(cfg, InputLimits::symmetric(10.0).unwrap(), 0.01).unwrap();
+    let commands: Vec<f64> = (0..100).map(|k| (0.2 * k as f64).cos()).collect();
+    for (k, &c) in commands.iter().enumerate() {
+        let out = hand.step(c, 123.0);
+        let expected = if k < 20 { 0.0 } else { commands[k - 20] };
+        assert_eq!(out, expected);
+    }
+}
+
+#[test]
+fn noise_free_pilot_tracks_a_constant_rate_target() {
+    let plant = PitchPlant::new(model(), InputLimits::symmetric(1.0).unwrap(), 0.0, 0.0).unwrap();
+    let target = Target::Angular { angle: 0.2, rate: 0.1, manoeuvre: Manoeuvre::None };
+    let estimator =
+        EstimatorConfig::new(EstimatorSettings { observation_noise_db: None, ..Default::default() }).unwrap();
+    let hand = NeuromuscularConfig::new(NeuromuscularSettings { motor_noise_db: None, ..Default::default() }).unwrap();
+    let e = Engagement::new(EngagementSettings::default(), plant, target, estimator, hand).unwrap();
+    let out = e.run(&pilot(), 0, 0, true).unwrap();
+    let t = out.acquisition_time.expect("a noise-free pilot acquires a constant-rate target");
+    assert!(t > 0.2 && t < 4.0, "acquisition at {t}");
+    assert_eq!(out.turn, Turn::Left);
+    assert!(out.rms_error_after_acquisition.unwrap() < 0.5 * 1f64.to_radians());
+    assert_eq!(out.time_on_target, Some(1.0));
+    let trace = out.trace.unwrap();
+    assert_eq!(trace.time.len(), 1001);
+    let last = trace.time.len() - 1;
+    assert!((trace.target_angle[last] - trace.own_angle[last]).abs() < 1e-5);
+}
+
+#[test]
+fn bad_engagements_are_typed_errors() {
+    let plant = PitchPlant::new(model(), InputLimits::symmetric(1.0).unwrap(), 0.0, 0.0).unwrap();
+    let target = Target::Angular { angle: 0.2, rate: 0.1, manoeuvre: Manoeuvre::None };
+    let make = |settings: EngagementSettings, hand: NeuromuscularSettings| {
+        NeuromuscularConfig::new(hand)
+            .and_then(|hand| Engagement::new(settings, plant, target, EstimatorConfig::default(), hand))
+    };
+    let d = EngagementSettings::default();
+    let h = NeuromuscularSettings::default();
+    assert!(matches!(
+        make(EngagementSettings { dt: -0.01, ..d }, h),
+        Err(director::Error::InvalidParameter { what: "dt", .. })
+    ));
+    assert!(matches!(make(EngagementSettings { duration: f64::NAN, ..d }, h), Err(director::Error::NonFinite { .. })));
+    assert!(matches!(
+        make(d, NeuromuscularSettings { reaction_delay: 0.155, ..h }),
+        Err(director::Error::NotMultipleOfStep { what: "reaction_delay", .. })
+    ));
+    assert!(matches!(
+        make(d, NeuromuscularSettings { neuromotor_lag: -0.1, ..h }),
+        Err(director::Error::InvalidParameter { what: "neuromotor_lag", .. })
+    ));
+    let e = random_engagement();
+    assert!(e.monte_carlo(&pilot(), 0, 1).is_err());
+}

@@ -1,0 +1,6 @@
+//! Integration tests of the `director` crate, one binary with modules.
+
+mod delay;
+mod engagement;
+mod kalman;
+mod scenario;
