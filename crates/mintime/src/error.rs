@@ -108,16 +108,6 @@ pub enum Error {
         /// The last residual seen (method-specific units).
         residual: f64,
     },
-    /// The thesis's Taylor step divides by dP/dt1, which vanished.
-    #[error("dP/dt1 vanished at iteration {iteration} (t1 = {switch_time}, P = {performance})")]
-    DerivativeVanished {
-        /// The iteration at which it happened.
-        iteration: usize,
-        /// The switch time at that iteration.
-        switch_time: f64,
-        /// The performance index P there.
-        performance: f64,
-    },
     /// The certified scan used up its evaluation budget before reaching the horizon.
     #[error("scan budget of {limit} evaluations exhausted; no intercept before t = {certified_until}")]
     ScanBudget {

@@ -272,7 +272,9 @@ impl<'a> TwoArc<'a> {
         let switch_state = p.arc(&self.start, self.first, first);
         let w = switch_state[1];
         let g = p.inertia() * (self.target[1] - w) / self.accel_second;
-        let second = if g >= 0.0 { self.log_time(g) } else { f64::NAN };
+        // At the end of the feasible range g is zero up to rounding; beyond it no arc joins.
+        let slack = 1e-14 * (1.0 + self.target[1].abs() + w.abs()) * p.inertia() / self.accel_second.abs();
+        let second = if g >= -slack { self.log_time(g.max(0.0)) } else { f64::NAN };
         let end = p.arc(&switch_state, self.first.other(), second);
         Eval { first, second, switch_state, mismatch: end[0] - self.target[0] }
     }
@@ -358,17 +360,19 @@ impl<'a> TwoArc<'a> {
                 take(&eh);
                 continue;
             }
-            if !(el.mismatch.signum() != eh.mismatch.signum()) {
+            if !(el.mismatch.is_finite() && eh.mismatch.is_finite()) || el.mismatch.signum() == eh.mismatch.signum() {
                 continue;
             }
-            let e = self.root(l, el.mismatch, h)?;
-            take(&e);
+            if let Some(e) = self.root(l, el.mismatch, h)? {
+                take(&e);
+            }
         }
         Ok(())
     }
 
     /// Newton's method on R(s) inside the bracket [l, h] (R changes sign), falling back to bisection.
-    fn root(&self, mut l: f64, f_l: f64, mut h: f64) -> Result<Eval> {
+    /// Returns `None` if the bracket collapses onto a jump rather than a root.
+    fn root(&self, mut l: f64, f_l: f64, mut h: f64) -> Result<Option<Eval>> {
         let sign_l = f_l.signum();
         let mut s = 0.5 * (l + h);
         let mut last = f64::INFINITY;
@@ -376,8 +380,11 @@ impl<'a> TwoArc<'a> {
             let e = self.eval(s);
             let f = e.mismatch;
             last = f;
-            if f.abs() <= 1e-4 * self.tolerance || (h - l) <= 4.0 * f64::EPSILON * s.abs().max(1e-300) {
-                return Ok(e);
+            if f.abs() <= 1e-4 * self.tolerance {
+                return Ok(Some(e));
+            }
+            if (h - l) <= 4.0 * f64::EPSILON * s.abs().max(1e-300) {
+                return Ok((f.abs() <= self.tolerance).then_some(e));
             }
             if f.signum() == sign_l {
                 l = s;
@@ -389,7 +396,7 @@ impl<'a> TwoArc<'a> {
             s = if newton > l && newton < h && step.is_finite() { newton } else { 0.5 * (l + h) };
         }
         if last.abs() <= self.tolerance {
-            return Ok(self.eval(s));
+            return Ok(Some(self.eval(s)));
         }
         Err(Error::IterationLimit { method: "min_time root", limit: self.config.max_iterations, residual: last })
     }

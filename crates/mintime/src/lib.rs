@@ -36,5 +36,6 @@ mod target;
 pub use target::{FnTarget, SampledTarget, Target, ode_target};
 mod intercept;
 pub use intercept::{
-    DerivativeReading, FinalTimeReading, Intercept, InterceptConfig, ThesisConfig, ThesisIntercept, ThesisStep,
+    DerivativeReading, FinalTimeReading, Intercept, InterceptConfig, StopReason, ThesisConfig, ThesisIntercept,
+    ThesisStep,
 };

@@ -110,7 +110,7 @@ pub(crate) fn distance_lower_bound(
         }
     };
     // Expand in the uphill direction until the slope changes sign.
-    let mut step = 0.05f64.copysign(s_a);
+    let mut step = 0.01f64.copysign(s_a);
     let mut b = a;
     let mut s_b = s_a;
     while used < evaluations && s_b.signum() == s_a.signum() && s_a != 0.0 {
@@ -128,7 +128,8 @@ pub(crate) fn distance_lower_bound(
     }
     // Illinois secant on the slope inside [a, b].
     let mut side = 0;
-    while used < evaluations && s_a.signum() != s_b.signum() && (b - a).abs() > 1e-15 {
+    // The bound's error is second order in the angle error, so 1e-4 rad suffices.
+    while used < evaluations && s_a.signum() != s_b.signum() && (b - a).abs() > 1e-4 {
         let t = b - s_b * (b - a) / (s_b - s_a);
         let t = if t.is_finite() && (t - a) * (t - b) < 0.0 { t } else { 0.5 * (a + b) };
         let (f, s) = eval(t);

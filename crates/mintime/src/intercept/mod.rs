@@ -7,4 +7,4 @@ mod robust;
 mod thesis;
 
 pub use robust::{Intercept, InterceptConfig};
-pub use thesis::{DerivativeReading, FinalTimeReading, ThesisConfig, ThesisIntercept, ThesisStep};
+pub use thesis::{DerivativeReading, FinalTimeReading, StopReason, ThesisConfig, ThesisIntercept, ThesisStep};

@@ -103,8 +103,23 @@ pub struct ThesisStep {
     pub performance: f64,
     /// Taylor steps taken.
     pub iterations: usize,
-    /// Whether it stopped because P or the step became negligible (not at the limit or on dP/dt1 = 0).
-    pub converged: bool,
+    /// Why the iteration stopped.
+    pub stop: StopReason,
+}
+
+/// Why the Taylor iteration stopped at one final time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// P fell below 1e-24: an intercept.
+    Negligible,
+    /// The step changed t1 by less than 1e-13 (relative).
+    StepNegligible,
+    /// A step would not lower P (the reading of "until P(t) is minimized"); t1 is the last improving iterate.
+    NoDecrease,
+    /// dP/dt1 was zero or not finite.
+    DerivativeVanished,
+    /// The configured iteration limit was reached.
+    IterationLimit,
 }
 
 /// The result of [`PitchPlant::thesis_intercept`].
@@ -181,30 +196,36 @@ impl PitchPlant {
             let miss_at = |s: f64| self.one_switch(x0, first, s - t0, tf - t0) - y;
             let mut miss = miss_at(s);
             let mut p = miss.norm_squared();
-            let mut converged = false;
+            let mut stop = StopReason::IterationLimit;
             let mut iterations = 0;
             while iterations < config.max_iterations {
                 if p <= 1e-24 {
-                    converged = true;
+                    stop = StopReason::Negligible;
                     break;
                 }
                 let dp = self.performance_derivative(config.derivative, first, t0, s, tf, &miss);
                 if dp == 0.0 || !dp.is_finite() {
+                    stop = StopReason::DerivativeVanished;
                     break;
                 }
                 let next = (s - p / dp).clamp(t0, tf);
                 iterations += 1;
+                let next_miss = miss_at(next);
+                let next_p = next_miss.norm_squared();
+                // "Repeated until P(t) is minimized": stop once a step no longer lowers P.
+                if next_p >= p || next_p.is_nan() {
+                    stop = StopReason::NoDecrease;
+                    break;
+                }
                 let moved = (next - s).abs();
-                s = next;
-                miss = miss_at(s);
-                p = miss.norm_squared();
+                (s, miss, p) = (next, next_miss, next_p);
                 if moved <= 1e-13 * (1.0 + s.abs()) {
-                    converged = true;
+                    stop = StopReason::StepNegligible;
                     break;
                 }
             }
             t1 = Some(s);
-            let step = ThesisStep { final_time: tf, switch_time: s, performance: p, iterations, converged };
+            let step = ThesisStep { final_time: tf, switch_time: s, performance: p, iterations, stop };
             scan.push(step);
             if let FinalTimeReading::FirstBelow(threshold) = config.final_time
                 && p <= threshold

@@ -78,26 +78,49 @@ pub struct SwitchSolution<const M: usize> {
 }
 
 impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
-    /// Moves the free switch durations so that the residual at the schedule's
-    /// own final time meets the tolerance (Levenberg-Marquardt, durations kept >= 0).
+    /// Moves the free switch durations and the final time (kept >= t0) so that
+    /// the terminal residual meets the tolerance (Levenberg-Marquardt, durations kept >= 0).
+    /// Use it to turn a rough guess into a feasible start for [`SwitchingProblem::minimize_time`].
     ///
     /// # Errors
     /// [`Error::Infeasible`] when the residual cannot be brought below the tolerance;
     /// validation and integration errors.
     pub fn solve_feasible(&self, schedule: &Schedule<M>, config: &SwitchConfig) -> Result<(Schedule<M>, f64)> {
+        self.levenberg_marquardt(schedule, config, true)
+    }
+
+    /// Levenberg-Marquardt on the free durations, and on tf if `free_final_time`.
+    fn levenberg_marquardt(
+        &self,
+        schedule: &Schedule<M>,
+        config: &SwitchConfig,
+        free_final_time: bool,
+    ) -> Result<(Schedule<M>, f64)> {
         self.validate(schedule)?;
         let free = self.free_durations();
+        let linearize = |s: &Schedule<M>| -> Result<(DMatrix<f64>, DMatrix<f64>)> {
+            let lin = self.linearize(s, &free, config.fd_step)?;
+            if !free_final_time {
+                return Ok((lin.residual, lin.jacobian));
+            }
+            let x = self.terminal_state(s)?;
+            let g = self.final_time_gradient(s, &x)?;
+            let jacobian = lin.jacobian.insert_column(free.len(), 0.0);
+            let mut jacobian = jacobian;
+            jacobian.column_mut(free.len()).copy_from_slice(g.as_slice());
+            Ok((lin.residual, jacobian))
+        };
         let mut current = schedule.clone();
-        let mut lin = self.linearize(&current, &free, config.fd_step)?;
-        let mut norm = lin.residual.norm();
+        let (mut residual, mut jacobian) = linearize(&current)?;
+        let mut norm = residual.norm();
         let mut mu = 1e-3;
         for _ in 0..config.max_iterations {
-            if norm <= config.tolerance || free.is_empty() {
+            if norm <= config.tolerance || jacobian.ncols() == 0 {
                 break;
             }
-            let jt = lin.jacobian.transpose();
-            let jtj = &jt * &lin.jacobian;
-            let g = &jt * &lin.residual;
+            let jt = jacobian.transpose();
+            let jtj = &jt * &jacobian;
+            let g = &jt * &residual;
             let scale = jtj.diagonal().max().max(1e-300);
             let mut improved = false;
             while mu < 1e12 {
@@ -112,12 +135,13 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
                     let d = &mut trial.durations_mut()[j][i];
                     *d = (*d + step[k]).max(0.0);
                 }
-                let trial_lin = self.linearize(&trial, &free, config.fd_step)?;
-                let trial_norm = trial_lin.residual.norm();
+                if free_final_time {
+                    trial.set_final_time((trial.final_time() + step[free.len()]).max(self.t0()));
+                }
+                let (trial_residual, trial_jacobian) = linearize(&trial)?;
+                let trial_norm = trial_residual.norm();
                 if trial_norm < norm {
-                    current = trial;
-                    lin = trial_lin;
-                    norm = trial_norm;
+                    (current, residual, jacobian, norm) = (trial, trial_residual, trial_jacobian, trial_norm);
                     mu = (mu / 3.0).max(1e-12);
                     improved = true;
                     break;
@@ -136,7 +160,8 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     }
 
     /// Minimizes the final time. The start must be feasible (it is first
-    /// polished by [`SwitchingProblem::solve_feasible`] at its own final time);
+    /// polished by Levenberg-Marquardt at its own final time; use
+    /// [`SwitchingProblem::solve_feasible`] to make a rough guess feasible);
     /// tf is then lowered by a step that doubles after each success and halves
     /// after each failure, until the step falls below the time tolerance or the
     /// continuation limit is reached. Never returns a later final time than the start.
@@ -144,7 +169,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// # Errors
     /// [`Error::Infeasible`] if the start cannot be made feasible; validation and integration errors.
     pub fn minimize_time(&self, initial: &Schedule<M>, config: &SwitchConfig) -> Result<SwitchSolution<M>> {
-        let (mut best, mut residual) = self.solve_feasible(initial, config)?;
+        let (mut best, mut residual) = self.levenberg_marquardt(initial, config, false)?;
         let start_final_time = initial.final_time();
         let mut step = 0.05 * (best.final_time() - self.t0()).max(config.time_tolerance);
         let mut solves = 1;
@@ -162,7 +187,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
             // First-order prediction of the switch shift along the feasible path.
             self.predict(&mut trial, &best, config)?;
             solves += 1;
-            match self.solve_feasible(&trial, config) {
+            match self.levenberg_marquardt(&trial, config, false) {
                 Ok((s, r)) => {
                     best = s;
                     residual = r;

@@ -1,0 +1,94 @@
+//! Bad input gives typed errors naming the values; nothing panics or loops without bound.
+
+use mintime::{
+    DerivativeReading, Error, FinalTimeReading, FnTarget, InputChannel, InterceptConfig, MinTimeConfig, PitchPlant,
+    Schedule, SwitchConfig, ThesisConfig,
+};
+use nalgebra::Vector2;
+
+#[test]
+fn plant_parameters() {
+    assert!(matches!(PitchPlant::new(-1.0, 1.0, -1.0, 1.0), Err(Error::Lti(_))));
+    assert!(matches!(PitchPlant::new(1.0, -0.5, -1.0, 1.0), Err(Error::Lti(_))));
+    assert!(matches!(PitchPlant::new(1.0, 1.0, 1.0, -1.0), Err(Error::BoundsNotOrdered { lower: 1.0, upper: -1.0 })));
+    assert!(matches!(PitchPlant::new(1.0, 1.0, -1.0, f64::INFINITY), Err(Error::NonFiniteValue { .. })));
+}
+
+#[test]
+fn non_finite_states_and_configs() {
+    let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+    let c = MinTimeConfig::default();
+    assert!(matches!(
+        p.min_time(&Vector2::new(f64::NAN, 0.0), &Vector2::zeros(), &c),
+        Err(Error::NonFiniteValue { .. })
+    ));
+    assert!(matches!(
+        p.min_time(&Vector2::zeros(), &Vector2::new(0.0, f64::INFINITY), &c),
+        Err(Error::NonFiniteValue { .. })
+    ));
+    assert!(MinTimeConfig::new(0.0, 10).is_err());
+    assert!(MinTimeConfig::new(1.0, 0).is_err());
+    assert!(InterceptConfig::new(f64::NAN).is_err());
+    assert!(InterceptConfig::with_limits(1.0, 0.0, 1e-9, 10, 3).is_err());
+    assert!(ThesisConfig::new(0.0, 1.0, 5, DerivativeReading::Corrected, FinalTimeReading::GridMinimum).is_err());
+    assert!(
+        ThesisConfig::new(0.1, 1.0, 5, DerivativeReading::Corrected, FinalTimeReading::FirstBelow(f64::NAN)).is_err()
+    );
+    assert!(SwitchConfig::new(0.0, 1, 1, 1e-9, 1e-6).is_err());
+}
+
+#[test]
+fn target_returning_nan() {
+    let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+    let target =
+        FnTarget::new(|t: f64| if t > 1.0 { Vector2::new(f64::NAN, 0.0) } else { Vector2::new(5.0, 0.0) }, 1.0)
+            .unwrap();
+    let r = p.earliest_intercept(0.0, &Vector2::zeros(), &target, &InterceptConfig::new(10.0).unwrap());
+    assert!(matches!(r, Err(Error::TargetNotFinite { component: 0, .. })), "{r:?}");
+    let c = ThesisConfig::new(0.1, 5.0, 20, DerivativeReading::Corrected, FinalTimeReading::GridMinimum).unwrap();
+    assert!(matches!(p.thesis_intercept(0.0, &Vector2::zeros(), &target, &c), Err(Error::TargetNotFinite { .. })));
+}
+
+#[test]
+fn unreachable_target_is_no_intercept() {
+    // The target's rate 2 exceeds the attacker's terminal rate Tmax/B = 1.
+    let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+    let target = FnTarget::new(|t: f64| Vector2::new(1.0 + 2.0 * t, 2.0), 2.0).unwrap();
+    let r = p.earliest_intercept(0.0, &Vector2::zeros(), &target, &InterceptConfig::new(20.0).unwrap());
+    match r {
+        Err(Error::NoIntercept { closest_distance, .. }) => assert!(closest_distance >= 0.99),
+        other => panic!("expected NoIntercept, got {other:?}"),
+    }
+    // A tiny budget stops the scan with a typed error.
+    let slow = FnTarget::new(|t: f64| Vector2::new(1.0 + 0.5 * t, 0.5), 0.5).unwrap();
+    let tight = InterceptConfig::with_limits(20.0, 1e-6, 1e-12, 3, 3).unwrap();
+    assert!(matches!(p.earliest_intercept(0.0, &Vector2::zeros(), &slow, &tight), Err(Error::ScanBudget { .. })));
+    // The printed derivative divides by B.
+    let di = PitchPlant::new(1.0, 0.0, -1.0, 1.0).unwrap();
+    let c = ThesisConfig::new(0.1, 5.0, 20, DerivativeReading::AsPrinted, FinalTimeReading::GridMinimum).unwrap();
+    assert!(matches!(di.thesis_intercept(0.0, &Vector2::zeros(), &slow, &c), Err(Error::InvalidParameter { .. })));
+}
+
+#[test]
+fn bad_schedules_and_channels() {
+    assert!(matches!(InputChannel::with_levels(-1.0, 1.0, vec![2.0]), Err(Error::LevelOutOfBounds { level: 2.0, .. })));
+    assert!(matches!(InputChannel::bang_bang(1.0, -1.0, true, 1), Err(Error::BoundsNotOrdered { .. })));
+    assert!(InputChannel::bang_off_bang(0.5, 1.0, true, 2).is_err());
+    assert!(InputChannel::bang_bang(-1.0, 1.0, true, 1).unwrap().freeze(3).is_err());
+    let plant = PitchPlant::new(1.0, 0.0, -1.0, 1.0).unwrap().model().state_space();
+    let problem = mintime::SwitchingProblem::new(
+        mintime::Dynamics::Linear(plant),
+        0.0,
+        Vector2::new(1.0, 0.0),
+        [InputChannel::bang_bang(-1.0, 1.0, false, 1).unwrap()],
+        nalgebra::SMatrix::identity(),
+        mintime::TerminalTarget::Point(Vector2::zeros()),
+    )
+    .unwrap();
+    assert!(matches!(problem.residual(&Schedule::new([vec![]], 1.0)), Err(Error::LengthMismatch { .. })));
+    assert!(matches!(problem.residual(&Schedule::new([vec![-0.5]], 1.0)), Err(Error::ScheduleNotOrdered { .. })));
+    assert!(matches!(problem.residual(&Schedule::new([vec![0.5]], f64::NAN)), Err(Error::NonFiniteValue { .. })));
+    // An infeasible start (a final time too short) is reported, not looped on.
+    let r = problem.minimize_time(&Schedule::new([vec![0.5]], 1.0), &SwitchConfig::default());
+    assert!(matches!(r, Err(Error::Infeasible { .. })));
+}

@@ -1,0 +1,9 @@
+//! Integration tests of `mintime`: oracles, properties and bad input.
+
+// Test helpers outside #[test] functions unwrap known-good constructions too.
+#![allow(clippy::unwrap_used)]
+
+mod bad_input;
+mod fixed;
+mod intercept;
+mod switching;
