@@ -93,6 +93,9 @@ pub enum Error {
     /// An error from the `lti` crate.
     #[error(transparent)]
     Lti(#[from] lti::Error),
+    /// An error from the `mintime` crate.
+    #[error(transparent)]
+    Mintime(#[from] mintime::Error),
 }
 
 /// `Result` with this crate's [`Error`] as the default error.

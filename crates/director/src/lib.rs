@@ -10,7 +10,9 @@
 //!   with its covariance.
 //! - [`Selector`]: the trait every pilot implements; [`LinearPilot`] holds
 //!   the two naive pilots of Figure 2's argument (line-of-sight angle only;
-//!   angle and rate) and a tracker on the whole estimate.
+//!   angle and rate) and a tracker on the whole estimate; [`MinTimePilot`]
+//!   intercepts the predicted trajectory in minimum time (Chapter II, through
+//!   `mintime`), replanned at a decision rate.
 //! - [`Neuromuscular`]: reaction delay, motor noise, neuromotor lag, an
 //!   optional second-order filter and the plant's input limits, with the
 //!   defaults of Kleinman, Baron and Levison's optimal-control model.
@@ -72,5 +74,7 @@ pub use metrics::{Outcome, Trace, Turn, wilson_interval};
 pub use neuromuscular::{InputLimits, Neuromuscular, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
 pub use noise::NoiseRatio;
 pub use plant::{PitchPlant, Plant};
-pub use selector::{LinearLaw, LinearPilot, Pilot, PursuitGains, Selector, SelectorInput};
+pub use selector::{
+    LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains, Selector, SelectorInput,
+};
 pub use target::{Manoeuvre, Target};

@@ -36,14 +36,14 @@ use crate::engagement::{Engagement, EngagementSettings};
 use crate::error::{Error, Result};
 use crate::estimator::{EstimatorConfig, EstimatorSettings, TargetModel};
 use crate::neuromuscular::{InputLimits, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
-use crate::plant::PitchPlant;
-use crate::selector::{LinearLaw, LinearPilot, Pilot, PursuitGains};
+use crate::plant::{PitchPlant, Plant};
+use crate::selector::{LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains};
 use crate::target::{Manoeuvre, Target};
 
 /// The plant kinds a scenario may name.
 pub const PLANT_KINDS: &[&str] = &["pitch"];
 /// The pilot kinds a scenario may name.
-pub const PILOT_KINDS: &[&str] = &["angle", "angle_rate", "full_estimate"];
+pub const PILOT_KINDS: &[&str] = &["angle", "angle_rate", "full_estimate", "min_time"];
 /// The target kinds a scenario may name.
 pub const TARGET_KINDS: &[&str] = &["angular", "planar"];
 /// The manoeuvres a scenario may name.
@@ -129,6 +129,10 @@ struct RawPilot {
     kind: String,
     natural_frequency: Option<f64>,
     damping: Option<f64>,
+    decision_period: Option<f64>,
+    search_horizon: Option<f64>,
+    capture_time: Option<f64>,
+    release_error: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -219,7 +223,7 @@ impl Scenario {
         }
         let (plant, model) = build_plant(&raw.plant).map_err(|e| e.in_section("plant"))?;
         let target = build_target(&raw.target).map_err(|e| e.in_section("target"))?;
-        let pilot = build_pilot(&raw.pilot, model).map_err(|e| e.in_section("pilot"))?;
+        let pilot = build_pilot(&raw.pilot, model, plant.limits()).map_err(|e| e.in_section("pilot"))?;
         let estimator = build_estimator(&raw.estimator.unwrap_or_default()).map_err(|e| e.in_section("estimator"))?;
         let neuromuscular =
             build_neuromuscular(&raw.neuromuscular.unwrap_or_default()).map_err(|e| e.in_section("neuromuscular"))?;
@@ -234,8 +238,15 @@ impl Scenario {
             turn_probe: e.turn_probe.unwrap_or(d.turn_probe),
             delay_compensation: e.delay_compensation.unwrap_or(d.delay_compensation),
         };
-        let engagement = Engagement::new(settings, plant, target, estimator, neuromuscular)
-            .map_err(|e| e.in_section("engagement"))?;
+        let engagement = Engagement::new(settings, plant, target, estimator, neuromuscular).map_err(|e| {
+            // A delay that is not a whole number of steps belongs to its own table.
+            let section = match &e {
+                Error::NotMultipleOfStep { what: "reaction_delay", .. } => "neuromuscular",
+                Error::NotMultipleOfStep { what: "observation_delay", .. } => "estimator",
+                _ => "engagement",
+            };
+            e.in_section(section)
+        })?;
         // `samples` was checked to be at most 10^7 above.
         Ok(Self {
             name: raw.name.unwrap_or_default(),
@@ -298,16 +309,27 @@ fn build_target(t: &RawTarget) -> Result<Target> {
     Ok(target)
 }
 
-fn build_pilot(p: &RawPilot, model: lti::PitchModel) -> Result<Pilot> {
-    let law = match kind(&p.kind, "pilot.kind", PILOT_KINDS)? {
-        "angle" => LinearLaw::AngleOnly,
-        "angle_rate" => LinearLaw::AngleRate,
-        _ => LinearLaw::FullEstimate,
-    };
+fn build_pilot(p: &RawPilot, model: lti::PitchModel, limits: InputLimits) -> Result<Pilot> {
     let gains = PursuitGains::new(
         p.natural_frequency.unwrap_or(PursuitGains::DEFAULT_NATURAL_FREQUENCY),
         p.damping.unwrap_or(PursuitGains::DEFAULT_DAMPING),
     )?;
+    let law = match kind(&p.kind, "pilot.kind", PILOT_KINDS)? {
+        "angle" => LinearLaw::AngleOnly,
+        "angle_rate" => LinearLaw::AngleRate,
+        "full_estimate" => LinearLaw::FullEstimate,
+        _ => {
+            let d = MinTimeSettings::default();
+            let settings = MinTimeSettings {
+                decision_period: p.decision_period.unwrap_or(d.decision_period),
+                search_horizon: p.search_horizon.unwrap_or(d.search_horizon),
+                capture_time: p.capture_time.unwrap_or(d.capture_time),
+                release_error: p.release_error.unwrap_or(d.release_error),
+                tracking: gains,
+            };
+            return Ok(Pilot::MinTime(MinTimePilot::new(settings, model, limits.min(), limits.max())?));
+        }
+    };
     Ok(Pilot::Linear(LinearPilot::new(law, model, gains)))
 }
 

@@ -6,8 +6,10 @@
 //! a comparison of selectors isolates what each does with the information.
 
 mod linear;
+mod min_time;
 
 pub use linear::{LinearLaw, LinearPilot, PursuitGains};
+pub use min_time::{MinTimePilot, MinTimeSettings};
 
 use crate::estimator::Prediction;
 use crate::neuromuscular::InputLimits;
@@ -60,24 +62,29 @@ pub trait Selector {
 pub enum Pilot {
     /// A linear pursuit law.
     Linear(LinearPilot),
+    /// The minimum-time director.
+    MinTime(MinTimePilot),
 }
 
 impl Selector for Pilot {
     fn name(&self) -> &str {
         match self {
             Pilot::Linear(p) => p.name(),
+            Pilot::MinTime(p) => p.name(),
         }
     }
 
     fn command(&mut self, input: &SelectorInput<'_>) -> f64 {
         match self {
             Pilot::Linear(p) => p.command(input),
+            Pilot::MinTime(p) => p.command(input),
         }
     }
 
     fn needs_trajectory(&self, time: f64) -> bool {
         match self {
             Pilot::Linear(p) => p.needs_trajectory(time),
+            Pilot::MinTime(p) => p.needs_trajectory(time),
         }
     }
 }

@@ -106,3 +106,65 @@ fn bad_engagements_are_typed_errors() {
     let e = random_engagement();
     assert!(e.monte_carlo(&pilot(), 0, 1).is_err());
 }
+
+#[test]
+fn ideal_director_flies_the_min_time_intercept() {
+    // An exactly modelled target, a noiseless eye and an ideal hand: the
+    // director's plan is mintime's earliest intercept, and the flown error
+    // vanishes at its final time.
+    let m = model();
+    let torque = 0.5;
+    let plant = PitchPlant::new(m, InputLimits::symmetric(torque).unwrap(), 0.0, 0.0).unwrap();
+    let (angle, rate, accel) = (0.3, -0.1, 0.05);
+    let target = Target::Angular { angle, rate, manoeuvre: Manoeuvre::Constant { acceleration: accel } };
+    let estimator = EstimatorConfig::new(EstimatorSettings {
+        model: director::TargetModel::ConstantAcceleration { jerk_density: 0.0 },
+        observation_noise_db: None,
+        ..Default::default()
+    })
+    .unwrap();
+    let hand = NeuromuscularConfig::new(NeuromuscularSettings::ideal()).unwrap();
+    let settings = EngagementSettings { duration: 6.0, ..Default::default() };
+    let e = Engagement::new(settings, plant, target, estimator, hand).unwrap();
+    let pilot = director::MinTimePilot::new(
+        director::MinTimeSettings { capture_time: 0.0, ..Default::default() },
+        m,
+        -torque,
+        torque,
+    )
+    .unwrap();
+    let out = e.run(&pilot, 0, 0, true).unwrap();
+    let oracle = mintime::PitchPlant::new(1.0, 1.0, -torque, torque).unwrap();
+    let truth = mintime::FnTarget::new(
+        move |t: f64| nalgebra::Vector2::new(angle + rate * t + 0.5 * accel * t * t, rate + accel * t),
+        1.0,
+    )
+    .unwrap();
+    let hit = oracle
+        .earliest_intercept(0.0, &nalgebra::Vector2::zeros(), &truth, &mintime::InterceptConfig::new(6.0).unwrap())
+        .unwrap();
+    assert_eq!(hit.first, mintime::Bang::Max);
+    assert_eq!(out.turn, Turn::Left);
+    let tr = out.trace.unwrap();
+    let k = (hit.final_time / 0.01).round() as usize;
+    let error = tr.target_angle[k] - tr.own_angle[k];
+    // The plan switches on the 0.01 s grid, not at the exact switch time: a
+    // torque held up to one step too long or short moves the angle at tf by at
+    // most (Tmax / J) dt (tf - t1) <= Tmax dt tf.
+    let bound = torque * 0.01 * hit.final_time;
+    assert!(error.abs() < bound, "error {error} at the oracle's intercept time {}", hit.final_time);
+    // Before the intercept time the error never closed (it is a minimum-time intercept).
+    let early = (hit.final_time * 0.8 / 0.01) as usize;
+    assert!(tr.target_angle[..early].iter().zip(&tr.own_angle).all(|(p, h)| (p - h).abs() > 5e-3));
+    let t_acq = out.acquisition_time.unwrap();
+    assert!(t_acq < hit.final_time && t_acq > 0.5 * hit.final_time, "{t_acq} vs {}", hit.final_time);
+}
+
+#[test]
+fn bad_director_settings_are_errors() {
+    let bad = director::MinTimeSettings { decision_period: 0.0, ..Default::default() };
+    assert!(director::MinTimePilot::new(bad, model(), -1.0, 1.0).is_err());
+    let bad = director::MinTimeSettings { capture_time: f64::NAN, ..Default::default() };
+    assert!(director::MinTimePilot::new(bad, model(), -1.0, 1.0).is_err());
+    assert!(director::MinTimePilot::new(director::MinTimeSettings::default(), model(), 1.0, -1.0).is_err());
+}

@@ -1,0 +1,193 @@
+//! The minimum-time director: intercept the predicted trajectory with one switch (Chapter II), replanned at a decision rate.
+//!
+//! At every decision the pilot solves the thesis's problem - "determine the
+//! switching time such that the attacker trajectory intersects the target
+//! trajectory in the phase-plane in minimum time" - against the estimator's
+//! predicted line of sight, with `mintime`'s certified earliest-intercept
+//! solver, and flies the bang-bang plan until the next decision. Near the
+//! intercept a bang-bang plan chatters, and the thesis asks for "a pointing
+//! and tracking capability": once the plan's remaining time is below a
+//! capture time the pilot changes to the tracking law on the whole
+//! estimate ([`LinearLaw::FullEstimate`]), and goes back to planning only if
+//! the predicted error grows beyond `release_error`. When no intercept
+//! exists within the search horizon, the tracking law is flown for that
+//! decision. These two additions are ours; the thesis says nothing of what
+//! happens after the intercept.
+
+use lti::PitchModel;
+use mintime::{Bang, InterceptConfig};
+use nalgebra::Vector2;
+
+use super::linear::{LinearLaw, LinearPilot, PursuitGains};
+use super::{Selector, SelectorInput};
+use crate::error::{Result, positive};
+use crate::estimator::Prediction;
+
+/// The min-time director's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MinTimeSettings {
+    /// Time between replans, s. Default 0.1 s (our choice: about the
+    /// intermittency of human corrective decisions, and ten plans a second).
+    pub decision_period: f64,
+    /// How far ahead an intercept is searched for, s. Default 10 s.
+    pub search_horizon: f64,
+    /// When the plan's remaining time to intercept falls below this, s, the
+    /// pilot changes to the tracking law for the capture. Default 0.5 s (our
+    /// choice: longer than the default reaction delay plus neuromotor lag,
+    /// which the plan does not model, so the last switch is not flown late).
+    pub capture_time: f64,
+    /// Predicted pointing error (rad) beyond which tracking gives way to
+    /// planning again. Default 2 degrees.
+    pub release_error: f64,
+    /// Gains of the tracking law. Default [`PursuitGains::default`].
+    pub tracking: PursuitGains,
+}
+
+impl Default for MinTimeSettings {
+    fn default() -> Self {
+        Self {
+            decision_period: 0.1,
+            search_horizon: 10.0,
+            capture_time: 0.5,
+            release_error: 2f64.to_radians(),
+            tracking: PursuitGains::default(),
+        }
+    }
+}
+
+/// The plan in force: bang `first` until `switch_time`, the other extreme until `final_time`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Plan {
+    first: Bang,
+    switch_time: f64,
+    final_time: f64,
+}
+
+/// The minimum-time director on the pitch model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MinTimePilot {
+    settings: MinTimeSettings,
+    model: PitchModel,
+    plant: mintime::PitchPlant,
+    search: InterceptConfig,
+    next_decision: f64,
+    plan: Option<Plan>,
+    tracking: bool,
+    plans: usize,
+    no_intercepts: usize,
+}
+
+impl MinTimePilot {
+    /// A director who knows his aircraft is `model` with torque limits `torque_min..torque_max`.
+    ///
+    /// # Errors
+    /// A non-positive decision period, horizon or release error; bad limits.
+    pub fn new(settings: MinTimeSettings, model: PitchModel, torque_min: f64, torque_max: f64) -> Result<Self> {
+        positive("decision_period", settings.decision_period)?;
+        positive("search_horizon", settings.search_horizon)?;
+        positive("release_error", settings.release_error)?;
+        crate::error::non_negative("capture_time", settings.capture_time)?;
+        let plant = mintime::PitchPlant::new(model.inertia(), model.damping(), torque_min, torque_max)?;
+        // The plan is replanned every decision period, so the final time need
+        // not be known to 1e-12 s: 1e-4 s, 1 ms probes and four support evaluations
+        // per bound keep it cheap.
+        let search = InterceptConfig::with_limits(settings.search_horizon, 1e-3, 1e-4, 20_000, 4)?;
+        Ok(Self {
+            settings,
+            model,
+            plant,
+            search,
+            next_decision: f64::NEG_INFINITY,
+            plan: None,
+            tracking: false,
+            plans: 0,
+            no_intercepts: 0,
+        })
+    }
+
+    /// How many plans were made, and how many found no intercept.
+    pub fn plan_counts(&self) -> (usize, usize) {
+        (self.plans, self.no_intercepts)
+    }
+
+    fn replan(&mut self, input: &SelectorInput<'_>) {
+        self.plans += 1;
+        let x0 = Vector2::new(input.own_angle, input.own_rate);
+        let target = PredictedTarget { prediction: input.prediction };
+        match self.plant.earliest_intercept(input.time, &x0, &target, &self.search) {
+            Ok(hit) => {
+                self.plan = Some(Plan { first: hit.first, switch_time: hit.switch_time, final_time: hit.final_time })
+            }
+            Err(_) => {
+                self.no_intercepts += 1;
+                self.plan = None;
+            }
+        }
+    }
+}
+
+impl Selector for MinTimePilot {
+    fn name(&self) -> &str {
+        "min_time"
+    }
+
+    fn command(&mut self, input: &SelectorInput<'_>) -> f64 {
+        let t = input.time;
+        let (error, _) = input.error();
+        if self.tracking && error.abs() > self.settings.release_error {
+            self.tracking = false;
+            self.next_decision = t;
+        }
+        if !self.tracking && t >= self.next_decision - 1e-9 {
+            self.next_decision = t + self.settings.decision_period;
+            self.replan(input);
+            if let Some(plan) = self.plan
+                && plan.final_time - t < self.settings.capture_time.max(self.settings.decision_period)
+            {
+                self.tracking = true;
+            }
+        }
+        match (self.tracking, self.plan) {
+            (false, Some(plan)) if t < plan.final_time => {
+                let bang = if t < plan.switch_time { plan.first } else { plan.first.other() };
+                self.plant.torque(bang)
+            }
+            _ => input.limits.clamp(LinearPilot::torque(
+                LinearLaw::FullEstimate,
+                &self.model,
+                &self.settings.tracking,
+                input,
+            )),
+        }
+    }
+
+    fn needs_trajectory(&self, _time: f64) -> bool {
+        // The plan evaluates the prediction in closed form from its origin.
+        false
+    }
+}
+
+/// The predicted line of sight as a `mintime` target: (phi, phi') at absolute time t >= origin.
+struct PredictedTarget<'a> {
+    prediction: &'a Prediction,
+}
+
+impl mintime::Target for PredictedTarget<'_> {
+    fn state(&self, t: f64) -> Vector2<f64> {
+        let s = self.prediction.state_at(t - self.prediction.origin());
+        Vector2::new(s[0], s[1])
+    }
+
+    fn speed_bound(&self, start: f64, end: f64) -> f64 {
+        // |phi''| never exceeds its initial magnitude (constant, or decaying in
+        // Singer's model), so |phi'| <= |phi'(0)| + |phi''(0)| (end - origin).
+        let s = self.prediction.now();
+        let span = (end.max(start) - self.prediction.origin()).max(0.0);
+        let rate = s[1].abs() + s[2].abs() * span;
+        (rate * rate + s[2] * s[2]).sqrt()
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.prediction.origin(), f64::INFINITY)
+    }
+}

@@ -1,0 +1,114 @@
+//! `cargo xtask engage SCENARIO.toml [--plot FILE.svg]`: fly one scenario file, print its metrics, write a plot.
+//!
+//! A malformed or inconsistent scenario prints one line naming the field and
+//! the problem and exits with status 2; a failing run exits with status 1.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use director::scenario::Scenario;
+use director::{Outcome, Selector};
+
+use crate::plot::{LinePlot, Series, lines};
+
+const ENGAGE_USAGE: &str = "usage: cargo xtask engage SCENARIO.toml [--plot FILE.svg]";
+
+fn usage(message: &str) -> ExitCode {
+    eprintln!("xtask engage: {message} ({ENGAGE_USAGE})");
+    ExitCode::from(2)
+}
+
+/// Runs the `engage` command with its arguments.
+pub(crate) fn run(root: &Path, args: &[String]) -> ExitCode {
+    let mut file = None;
+    let mut plot_path = None;
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--plot" => match it.next() {
+                Some(p) => plot_path = Some(PathBuf::from(p)),
+                None => return usage("--plot needs a file name"),
+            },
+            flag if flag.starts_with("--") => return usage(&format!("unknown flag `{flag}`")),
+            name if file.is_none() => file = Some(PathBuf::from(name)),
+            extra => return usage(&format!("unexpected argument `{extra}`")),
+        }
+    }
+    let Some(file) = file else { return usage("no scenario file given") };
+    let text = match std::fs::read_to_string(&file) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("xtask engage: {}: cannot read: {e}", file.display());
+            return ExitCode::from(2);
+        }
+    };
+    let scenario = match Scenario::parse(&text) {
+        Ok(s) => s,
+        Err(e) => {
+            // Every director error displays on one line; keep it so.
+            eprintln!("xtask engage: {}: {}", file.display(), e.to_string().replace('\n', " "));
+            return ExitCode::from(2);
+        }
+    };
+    let stem = file.file_stem().map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
+    let plot_path = plot_path.unwrap_or_else(|| root.join("target/engage").join(format!("{stem}.svg")));
+    match fly(&scenario, &stem, &plot_path) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask engage: {}: {e:#}", file.display());
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn fmt_opt(v: Option<f64>, scale: f64, unit: &str) -> String {
+    v.map_or_else(|| "none".into(), |v| format!("{:.4} {unit}", v * scale))
+}
+
+fn print_outcome(o: &Outcome) {
+    println!("  time to acquisition:      {}", fmt_opt(o.acquisition_time, 1.0, "s"));
+    println!("  first turn (at probe):    {} ({:+.3} deg)", o.turn.name(), o.turn_angle.to_degrees());
+    println!("  RMS pointing error:       {:.4} deg", o.rms_error.to_degrees());
+    println!(
+        "  RMS error after acquiring: {}",
+        fmt_opt(o.rms_error_after_acquisition, 180.0 / std::f64::consts::PI, "deg")
+    );
+    println!("  time on target after:     {}", fmt_opt(o.time_on_target, 100.0, "%"));
+    println!("  smallest error:           {:.5} deg", o.min_error.to_degrees());
+    println!("  control energy:           {:.5}", o.control_energy);
+}
+
+fn fly(s: &Scenario, stem: &str, plot_path: &Path) -> anyhow::Result<()> {
+    let name = if s.name.is_empty() { stem } else { s.name.as_str() };
+    println!("scenario {name}: pilot {}, seed {}, {} sample(s)", s.pilot.name(), s.seed, s.samples);
+    let first = s.engagement.run(&s.pilot, s.seed, 0, true)?;
+    println!("sample 0:");
+    print_outcome(&first);
+    if s.samples > 1 {
+        let mc = s.engagement.monte_carlo(&s.pilot, s.samples, s.seed)?;
+        println!("Monte Carlo over {} samples:", mc.samples);
+        println!(
+            "  probability of intercept: {:.4} (95% Wilson {:.4}-{:.4}), {} of {}",
+            mc.probability, mc.interval.0, mc.interval.1, mc.intercepts, mc.samples
+        );
+        println!("  mean time to acquisition: {}", fmt_opt(mc.mean_acquisition_time, 1.0, "s"));
+        println!("  median time to acquisition: {}", fmt_opt(mc.median_acquisition_time, 1.0, "s"));
+        println!("  mean RMS pointing error:  {:.4} deg", mc.mean_rms_error.to_degrees());
+        println!("  mean control energy:      {:.5}", mc.mean_control_energy);
+        println!("  turns left/right/straight: {}/{}/{}", mc.turns[0], mc.turns[1], mc.turns[2]);
+    }
+    if let Some(tr) = &first.trace {
+        let deg = |v: &[f64]| tr.time.iter().zip(v).map(|(&t, &a)| (t, a.to_degrees())).collect::<Vec<_>>();
+        let mut plot = LinePlot::new(&format!("{name}: sample 0 ({})", s.pilot.name()), "time (s)", "angle (deg)");
+        plot.series.push(Series::line("target line of sight", deg(&tr.target_angle), 0));
+        plot.series.push(Series::line("attacker pointing", deg(&tr.own_angle), 1));
+        plot.series.push(Series::dashed("estimated line of sight (plan origin)", deg(&tr.estimated_angle), 2));
+        let svg = lines(&plot)?;
+        if let Some(dir) = plot_path.parent() {
+            std::fs::create_dir_all(dir)?;
+        }
+        std::fs::write(plot_path, svg)?;
+        println!("plot: {}", plot_path.display());
+    }
+    Ok(())
+}
