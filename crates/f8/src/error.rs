@@ -9,6 +9,22 @@ pub enum Error {
     /// An error of the `lti` crate (integration, exponentials, grids).
     #[error(transparent)]
     Lti(#[from] lti::Error),
+    /// An error of the `mintime` crate (switching-time optimization).
+    #[error(transparent)]
+    Mintime(#[from] mintime::Error),
+    /// The switching-time optimizer could not bring the attacker to the
+    /// target point: the best residual it reached is reported.
+    #[error("target (x = {target_x} ft, vx = {target_vx} ft/s) not reached at t = {final_time} s: residual {residual}")]
+    Unreachable {
+        /// Target x position (ft).
+        target_x: f64,
+        /// Target x velocity (ft/s).
+        target_vx: f64,
+        /// The final time tried (s).
+        final_time: f64,
+        /// Norm of the best terminal residual (ft and ft/s combined).
+        residual: f64,
+    },
     /// A commanded input is NaN or infinite.
     #[error("input {input} = {value} is not finite")]
     NonFiniteInput {

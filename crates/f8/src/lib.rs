@@ -27,6 +27,8 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod chapter4;
+pub mod earth;
 mod error;
 mod flight;
 pub mod kinematics;
@@ -40,4 +42,5 @@ pub use model::{
     BANK, BodyState, F8Model, Input, InputLimits, LimitPolicy, PITCH, PITCH_RATE, Trim, VELOCITY, YAW, YAW_RATE,
     eq_4_1_a, eq_4_1_b,
 };
+pub use phase_plane::PhasePoint;
 pub use readings::{Airspeed, AngleUnit, FlightPath, InputUnit, Readings};

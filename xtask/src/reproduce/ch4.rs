@@ -1,12 +1,421 @@
 //! Chapter IV: an attacker/target aircraft application (F-8): reproduced in `cargo xtask reproduce`.
 
-use anyhow::Result;
+use anyhow::{Context as _, Result, anyhow};
+use plotters::prelude::*;
 
+use f8::chapter4::{
+    Solved, THESIS_INTERCEPT_TIME, THESIS_PULSE, THESIS_SWITCH_TIME, THESIS_TARGET, minimum_time, pulse_intercept,
+    thesis_schedule,
+};
+use f8::phase_plane::{ReachableRegion, RegionConfig};
+use f8::{F8Model, Flight, Input, PITCH, PhasePoint, Readings, Schedule, fly};
+
+use crate::plot::{self, Series};
 use crate::report::{Context, Section};
 
+/// The reading the figures are drawn in (see the readings table for why).
+const REPORT_READING: &str = "whole,deg,rad/s,theta";
+/// Largest RK4 step of every flight and of the optimizer (s).
+const STEP: f64 = 0.01;
+/// Horizon of Figures 11 and 12 (s).
+const HORIZON: f64 = 5.0;
+
 /// Builds this chapter's section of the report.
-pub(crate) fn run(_ctx: &Context) -> Result<Section> {
+pub(crate) fn run(ctx: &Context) -> Result<Section> {
     let mut s = Section::new("ch4", "Chapter IV: an attacker/target aircraft application (F-8)");
-    s.text("This chapter's reproduction is not built yet; its issue tracks it.");
+    s.text(
+        "Eq. 4.1 is implemented exactly as printed (`f8::eq_4_1_a`, `f8::eq_4_1_b`), with the limits |u1| <= pi/2 rad/s \
+         and |u2| <= 0.05 rad/s (saturated; `LimitPolicy::Reject` errs instead), and flown by RK4 (steps <= 0.01 s, \
+         switch times on step boundaries) together with the earth kinematics of a coordinated, sideslip-free \
+         aircraft: vx = V cos(gamma) cos(psi), vy = V cos(gamma) sin(psi), altitude rate V sin(gamma), psi = x3, \
+         starting at 700 ft/s along x at 12,000 ft.\n\n\
+         **The units of Eq. 4.1 cannot all be physical at once.** The x5 row's -32.163 x6 is g times the pitch \
+         angle, which needs x6 in radians and x5 in ft/s; but then the u2 column gives a pitch acceleration of \
+         94.82 x 0.05 = 4.7 rad/s^2 (272 deg/s^2) and one 0.5 s pulse pitches the aircraft by about 2.9 rad; read \
+         in degrees, the same numbers are a plausible 4.7 deg/s^2 and 2.9 deg. Likewise the text's start \
+         (\"all initial conditions zero except velocity\") can mean x5(0) = 700 ft/s (x5 the whole airspeed) or \
+         x5 a perturbation about 700 ft/s; only the second makes the start an equilibrium (under the first, the \
+         -0.083 x5 term decelerates the aircraft at 58 ft/s^2 with no thrust to balance it). Each reading is an \
+         `f8::Readings` option; the table flies the chapter's Figure 13 schedule under all 24 combinations.",
+    );
+    let report: Readings = REPORT_READING.parse().map_err(|e| anyhow!("{e}"))?;
+    readings_table(&mut s)?;
+    let model = F8Model::thesis(report);
+    let bar = ctx.progress(5, "ch4");
+    phase_plane_figures(&mut s, &model)?;
+    bar.inc(1);
+    let fig13 = figure_13(&mut s, &model)?;
+    bar.inc(1);
+    minimum_time_section(&mut s, &model, &fig13)?;
+    bar.inc(1);
+    bar.finish_and_clear();
     Ok(s)
+}
+
+/// The x-plane point of a flight sample.
+fn xplane(flight: &Flight, t: f64) -> PhasePoint {
+    let s = flight.at(t);
+    PhasePoint { x: s.position[0], vx: s.velocity[0] }
+}
+
+/// The x-plane path of a flight as plot points.
+fn path(flight: &Flight) -> Vec<(f64, f64)> {
+    flight.samples().iter().map(|s| (s.position[0], s.velocity[0])).collect()
+}
+
+/// Distance to the thesis's target point in units of (100 ft, 10 ft/s).
+fn scaled_miss(p: PhasePoint) -> f64 {
+    (((p.x - THESIS_TARGET.x) / 100.0).powi(2) + ((p.vx - THESIS_TARGET.vx) / 10.0).powi(2)).sqrt()
+}
+
+fn readings_table(s: &mut Section) -> Result<()> {
+    let mut rows = Vec::new();
+    let mut best: Option<(f64, Readings)> = None;
+    for readings in Readings::all() {
+        let model = F8Model::thesis(readings);
+        let flight = fly(&model, &thesis_schedule(&model), THESIS_INTERCEPT_TIME, STEP)?;
+        let end = flight.last();
+        let p = xplane(&flight, THESIS_INTERCEPT_TIME);
+        let theta_max = flight.samples().iter().map(|s| s.body[PITCH].abs()).fold(0.0, f64::max);
+        let miss = scaled_miss(p);
+        if best.is_none_or(|(m, _)| miss < m) {
+            best = Some((miss, readings));
+        }
+        rows.push(vec![
+            readings.airspeed.to_string(),
+            readings.angle_unit.to_string(),
+            readings.input_unit.to_string(),
+            readings.flight_path.to_string(),
+            format!("{:.0}", p.x),
+            format!("{:.0}", p.vx),
+            format!("{:.0}", end.position[2]),
+            format!("{theta_max:.2}"),
+            format!("{miss:.2}"),
+        ]);
+    }
+    s.table(
+        &[
+            "x5",
+            "angles",
+            "B acts on",
+            "gamma",
+            "x(4.5 s) ft",
+            "vx(4.5 s) ft/s",
+            "altitude(4.5 s) ft",
+            "max |x6| (angle unit)",
+            "miss of (2600 ft, 310 ft/s) in (100 ft, 10 ft/s)",
+        ],
+        rows,
+    );
+    let (miss, best) = best.context("no readings")?;
+    s.text(format!(
+        "Where the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, 0 until 2.9 s, -0.05 for 0.5 s, 0 after) \
+         takes the attacker at 4.5 s under each reading. **No reading reproduces the chapter's intercept point \
+         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}); the readings with x5 the whole \
+         airspeed and a small flight-path angle (angles in degrees with B on rad/s, or gamma = 0) all land \
+         within 80 ft and 95 ft/s of it, while every perturbation reading accelerates the aircraft (its nose \
+         drops and -32.163 x6 speeds it up) to 880 ft/s, and every reading with B on deg/s or with radians and \
+         gamma = theta loops or dives it through thousands of feet. The figures below use `{REPORT_READING}` \
+         (x5 whole airspeed, x5(0) = 700 ft/s, as the text's initial condition reads literally; angles in \
+         degrees, the only unit in which the u2 column gives plausible pitch motion; B on rad/s, the chapter's \
+         stated unit; gamma = pitch angle). The library's default reading is the consistent linearization \
+         (perturbation, radians) instead.",
+    ));
+    Ok(())
+}
+
+/// The thesis-class schedule with first pulse `first` and second pulse (opposite) at `switch`.
+fn class_schedule(first: f64, switch: f64) -> Result<Schedule> {
+    Ok(Schedule::new(vec![
+        (THESIS_PULSE, Input::new(0.0, first)),
+        (switch - THESIS_PULSE, Input::zeros()),
+        (THESIS_PULSE, Input::new(0.0, -first)),
+    ])?)
+}
+
+fn phase_plane_figures(s: &mut Section, model: &F8Model) -> Result<()> {
+    let a = model.limits().alpha_rate();
+    for (id, first, number) in [("fig11", a, 11), ("fig12", -a, 12)] {
+        let region = ReachableRegion::compute(model, &RegionConfig::chapter(first)?)?;
+        let (bx, bv) = region.bounds();
+        let x_range = pad((bx.0.min(0.0), bx.1));
+        let v_range = pad(bv);
+        let raster = region.raster(x_range, v_range, 240, 180)?;
+        let mut series = Vec::new();
+        for (i, switch) in [1.0, 2.0, THESIS_SWITCH_TIME, 4.0].into_iter().enumerate() {
+            let flight = fly(model, &class_schedule(first, switch)?, HORIZON, STEP)?;
+            series.push(Series::line(&format!("second pulse at {switch} s"), path(&flight), i));
+        }
+        let coast = fly(model, &Schedule::new(vec![(THESIS_PULSE, Input::new(0.0, first))])?, HORIZON, STEP)?;
+        series.push(Series::dashed("no second pulse", path(&coast), 7));
+        series.push(Series::points("thesis target (2600 ft, 310 ft/s)", vec![(THESIS_TARGET.x, THESIS_TARGET.vx)], 1));
+        let inside = point_in_raster(&raster, THESIS_TARGET);
+        let sign = if first > 0.0 { "+" } else { "-" };
+        let svg = phase_plot(
+            &format!("Figure {number}: x-plane, u2 = {sign}0.05 rad/s for the first 0.5 s"),
+            &raster,
+            &series,
+            x_range,
+            v_range,
+        )?;
+        s.figure(
+            id,
+            &format!(
+                "Figure {number}. Phase-plane trajectories (earth x position, ft, against earth x velocity, ft/s) \
+                 over 5 s for u2 = {sign}0.05 rad/s during the first half second, then zero, then the opposite \
+                 pulse of 0.5 s at the switch time shown, reading `{REPORT_READING}`. Shaded: every (x, vx) the \
+                 attacker passes through within 5 s under any schedule of this class (second pulse of width \
+                 0 to 0.5 s starting anywhere in [0.5 s, 5 s]; the union over 4 widths x 46 switch times of the \
+                 image of the (switch time, time) grid, rasterized on 240 x 180 cells; it covers {:.0}% of the \
+                 plotted box). The thesis's target point is {} the shaded region.",
+                100.0 * raster.fill_fraction(),
+                if inside { "inside" } else { "outside" },
+            ),
+            svg,
+        );
+    }
+    Ok(())
+}
+
+fn pad(r: (f64, f64)) -> (f64, f64) {
+    let w = (r.1 - r.0).max(1.0);
+    (r.0 - 0.05 * w, r.1 + 0.05 * w)
+}
+
+fn point_in_raster(raster: &f8::phase_plane::Raster, p: PhasePoint) -> bool {
+    let c = ((p.x - raster.x_range.0) / (raster.x_range.1 - raster.x_range.0) * raster.columns as f64).floor();
+    let r = ((p.vx - raster.vx_range.0) / (raster.vx_range.1 - raster.vx_range.0) * raster.rows as f64).floor();
+    if c < 0.0 || r < 0.0 || c >= raster.columns as f64 || r >= raster.rows as f64 {
+        return false;
+    }
+    raster.filled[r as usize * raster.columns + c as usize]
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("plotting failed: {e:?}")
+}
+
+/// An x-plane chart with an optional shaded region under the series.
+fn phase_plot(
+    title: &str,
+    raster: &f8::phase_plane::Raster,
+    series: &[Series],
+    x_range: (f64, f64),
+    v_range: (f64, f64),
+) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x_range.0..x_range.1, v_range.0..v_range.1)
+            .map_err(err)?;
+        chart.configure_mesh().x_desc("earth x position (ft)").y_desc("earth x velocity (ft/s)").draw().map_err(err)?;
+        let shade = RGBColor(205, 220, 240);
+        chart
+            .draw_series(
+                raster.runs().into_iter().map(|(x0, v0, x1, v1)| Rectangle::new([(x0, v0), (x1, v1)], shade.filled())),
+            )
+            .map_err(err)?
+            .label("reachable within 5 s (shaded)")
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], shade.filled()));
+        plot::draw_series(&mut chart, series, SeriesLabelPosition::UpperRight)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+/// What Figure 13 found, for the sections after it.
+struct Fig13 {
+    /// Where the chapter's schedule takes the attacker at 4.5 s.
+    reached: PhasePoint,
+    /// Switch times that reach the thesis's point at 4.5 s.
+    corrected: Solved,
+}
+
+/// The time (interpolated between samples) at which the flight first passes x = `x`.
+fn time_at_x(flight: &Flight, x: f64) -> Option<(f64, f64)> {
+    flight.samples().windows(2).find_map(|w| {
+        let (a, b) = (&w[0], &w[1]);
+        if (a.position[0] - x) * (b.position[0] - x) <= 0.0 && b.position[0] != a.position[0] {
+            let f = (x - a.position[0]) / (b.position[0] - a.position[0]);
+            Some((a.time + f * (b.time - a.time), a.velocity[0] + f * (b.velocity[0] - a.velocity[0])))
+        } else {
+            None
+        }
+    })
+}
+
+fn switch_config() -> Result<mintime::SwitchConfig> {
+    Ok(mintime::SwitchConfig::new(1e-6, 40, 60, 1e-3, 1e-6)?)
+}
+
+fn figure_13(s: &mut Section, model: &F8Model) -> Result<Fig13> {
+    let flight = fly(model, &thesis_schedule(model), HORIZON, STEP)?;
+    let reached = xplane(&flight, THESIS_INTERCEPT_TIME);
+    let (t_pass, vx_pass) = time_at_x(&flight, THESIS_TARGET.x).context("the attacker never reaches 2,600 ft")?;
+    let config = switch_config()?;
+    let corrected = pulse_intercept(model, THESIS_TARGET, THESIS_INTERCEPT_TIME, &config, STEP)?;
+    let t1 = corrected.switch_times[1].get(1).copied().context("no switch time")?;
+    let t2 = corrected.switch_times[1].get(2).copied().context("no pulse end")?;
+    let corrected_flight = fly(model, &corrected.schedule, HORIZON, STEP)?;
+    let why = format!(
+        "Under reading `{REPORT_READING}` the chapter's schedule leaves the attacker at ({:.0} ft, {:.0} ft/s) at \
+         4.5 s; no reading of Eq. 4.1 lands on (2,600 ft, 310 ft/s) (see the readings table).",
+        reached.x, reached.vx
+    );
+    s.compare("ch4.fig13.x_at_intercept", "attacker x at 4.5 s, thesis schedule", "ft", 2600.0, reached.x, 50.0, &why);
+    s.compare(
+        "ch4.fig13.vx_at_intercept",
+        "attacker vx at 4.5 s, thesis schedule",
+        "ft/s",
+        310.0,
+        reached.vx,
+        10.0,
+        &why,
+    );
+    s.compare(
+        "ch4.fig13.intercept_time",
+        "time the attacker passes x = 2,600 ft, thesis schedule",
+        "s",
+        THESIS_INTERCEPT_TIME,
+        t_pass,
+        0.05,
+        &format!(
+            "Our attacker passes 2,600 ft at {t_pass:.3} s, at {vx_pass:.0} ft/s instead of 310 ft/s: the point \
+             is never reached under the chapter's schedule."
+        ),
+    );
+    s.compare(
+        "ch4.fig13.mintime_switch_time",
+        "switch time t1 that reaches (2600 ft, 310 ft/s) at 4.5 s (mintime)",
+        "s",
+        THESIS_SWITCH_TIME,
+        t1,
+        0.05,
+        "mintime's Levenberg-Marquardt on the switch durations (first pulse fixed at 0.5 s; t1 and the end of the \
+         second pulse free; x and vx at 4.5 s imposed), starting from the chapter's 2.9 s and 3.4 s.",
+    );
+    s.ours(
+        "ch4.fig13.mintime_pulse_end",
+        "end of the second pulse that reaches the point (mintime)",
+        "s",
+        t2,
+        &format!(
+            "The second pulse lasts {:.3} s instead of the chapter's 0.5 s: with 0.5 s pulses the point cannot be \
+             met at 4.5 s under this reading.",
+            t2 - t1
+        ),
+    );
+    s.ours(
+        "ch4.fig13.mintime_residual",
+        "terminal residual of that schedule, |(x, vx) - (2600, 310)|",
+        "ft, ft/s",
+        corrected.residual,
+        "Euclidean norm of (ft, ft/s) at 4.5 s; optimizer tolerance 1e-6.",
+    );
+    let mut series = vec![
+        Series::line("chapter's schedule (switch 2.9 s)", path(&flight), 0),
+        Series::line(&format!("mintime: switch {t1:.3} s, pulse end {t2:.3} s"), path(&corrected_flight), 2),
+        Series::points("thesis target (2600 ft, 310 ft/s) at 4.5 s", vec![(THESIS_TARGET.x, THESIS_TARGET.vx)], 1),
+        Series::points("chapter's schedule at 4.5 s", vec![(reached.x, reached.vx)], 0),
+    ];
+    let x_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let v_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let empty = f8::phase_plane::Raster { x_range, vx_range: v_range, columns: 1, rows: 1, filled: vec![false] };
+    let svg = phase_plot("Figure 13: a suboptimal trajectory with switching at t1", &empty, &series, x_range, v_range)?;
+    s.figure(
+        "fig13",
+        &format!(
+            "Figure 13. x-plane trajectories (earth x position, ft, against earth x velocity, ft/s) over 5 s, \
+             reading `{REPORT_READING}`: the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, zero until 2.9 s, \
+             -0.05 rad/s for 0.5 s, zero after) and the bang-off-bang schedule mintime finds to reach the \
+             chapter's point (2,600 ft, 310 ft/s) at 4.5 s (second pulse from {t1:.3} s to {t2:.3} s)."
+        ),
+        svg,
+    );
+    series.clear();
+    let inputs = |sched: &Schedule| -> Vec<(f64, f64)> {
+        (0..=500).map(|k| k as f64 * 0.01).map(|t| (t, sched.at(t)[1])).collect()
+    };
+    series.push(Series::line("chapter's u2", inputs(&thesis_schedule(model)), 0));
+    series.push(Series::dashed("mintime u2", inputs(&corrected.schedule), 2));
+    let mut lp = plot::LinePlot::new("Figure 13 inputs", "time (s)", "u2, angle-of-attack rate (rad/s)");
+    lp.series = series;
+    lp.y_range = Some((-0.06, 0.06));
+    s.figure(
+        "ch4-fig13-inputs",
+        "The angle-of-attack-rate schedules of Figure 13 (rad/s against s): the chapter's and mintime's.",
+        plot::lines(&lp)?,
+    );
+    Ok(Fig13 { reached, corrected })
+}
+
+fn minimum_time_section(s: &mut Section, model: &F8Model, fig13: &Fig13) -> Result<()> {
+    let _ = fig13.corrected.final_time;
+    let config = switch_config()?;
+    let target = fig13.reached;
+    // The one-switch schedule that reaches the point: the chapter's own.
+    let one = pulse_intercept(model, target, THESIS_INTERCEPT_TIME, &config, STEP)?;
+    let best = minimum_time(model, target, &one, 5, &config, STEP)?;
+    let saved = one.final_time - best.final_time;
+    s.text(format!(
+        "**Multi-switch minimum time with both inputs.** The chapter notes that the true minimum-time control \
+         of Eq. 4.1 is bang-bang with at most five switches, and keeps one switch in the x-plane. Target: the \
+         point the chapter's schedule actually reaches at 4.5 s, ({:.1} ft, {:.1} ft/s), so the one-switch \
+         schedule is feasible by construction. mintime's continuation then lowers the final time with five \
+         switches per input (u2 through +0.05, 0, -0.05, 0, +0.05, 0; u1 through 0, +pi/2, 0, -pi/2, 0, +pi/2; \
+         zero arcs may shrink to nothing), starting from the one-switch schedule, on the full twelve-state \
+         earth-augmented model.",
+        target.x, target.vx
+    ));
+    s.ours(
+        "ch4.mintime.one_switch_time",
+        "one-switch (chapter's) intercept time",
+        "s",
+        one.final_time,
+        "By construction.",
+    );
+    s.ours(
+        "ch4.mintime.multi_switch_time",
+        "multi-switch minimum time, both inputs",
+        "s",
+        best.final_time,
+        &format!(
+            "u1 switches {:?} s, u2 switches {:?} s; residual {:.1e}. A local optimum of the continuation.",
+            round3(&best.switch_times[0]),
+            round3(&best.switch_times[1]),
+            best.residual
+        ),
+    );
+    s.ours("ch4.mintime.time_saved", "time saved by the multi-switch solution", "s", saved, "");
+    let mut lp = plot::LinePlot::new("One switch against the multi-switch minimum time", "time (s)", "input (rad/s)");
+    let sample = |sched: &Schedule, i: usize, scale: f64| -> Vec<(f64, f64)> {
+        (0..=450).map(|k| k as f64 * 0.01).map(|t| (t, sched.at(t)[i] * scale)).collect()
+    };
+    lp.series = vec![
+        Series::line("one switch: u2", sample(&one.schedule, 1, 1.0), 0),
+        Series::line("multi-switch: u2", sample(&best.schedule, 1, 1.0), 1),
+        Series::dashed("multi-switch: u1 / 30", sample(&best.schedule, 0, 1.0 / 30.0), 2),
+    ];
+    lp.y_range = Some((-0.06, 0.06));
+    s.figure(
+        "ch4-mintime-schedules",
+        &format!(
+            "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time schedule \
+             with both inputs (intercept at {:.3} s), reading `{REPORT_READING}`; u2 in rad/s, u1 divided by 30 \
+             to share the axis (its bound pi/2 rad/s plots as 0.052).",
+            one.final_time, best.final_time
+        ),
+        plot::lines(&lp)?,
+    );
+    Ok(())
+}
+
+fn round3(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|t| (t * 1000.0).round() / 1000.0).collect()
 }

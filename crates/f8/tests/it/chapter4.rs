@@ -1,0 +1,83 @@
+//! The Chapter IV scenarios: mintime's switch times, the reachable region, typed failures.
+
+use approx::assert_relative_eq;
+use f8::chapter4::{THESIS_TARGET, minimum_time, pulse_intercept, thesis_schedule};
+use f8::phase_plane::{ReachableRegion, RegionConfig};
+use f8::{Error, F8Model, PhasePoint, Readings, fly};
+
+fn report_model() -> F8Model {
+    F8Model::thesis("whole,deg,rad/s,theta".parse().expect("reading"))
+}
+
+fn config() -> mintime::SwitchConfig {
+    mintime::SwitchConfig::new(1e-6, 40, 30, 1e-2, 1e-6).expect("config")
+}
+
+#[test]
+fn mintime_switch_times_reach_the_point_when_flown() {
+    let model = report_model();
+    let solved = pulse_intercept(&model, THESIS_TARGET, 4.5, &config(), 0.02).unwrap();
+    assert!(solved.residual < 1e-6);
+    // An independent check: fly the returned schedule with f8's own integrator.
+    let flight = fly(&model, &solved.schedule, 4.5, 0.02).unwrap();
+    let end = flight.last();
+    assert_relative_eq!(end.position[0], THESIS_TARGET.x, epsilon = 1e-4);
+    assert_relative_eq!(end.velocity[0], THESIS_TARGET.vx, epsilon = 1e-4);
+    // The first pulse stays the chapter's 0.5 s.
+    assert_relative_eq!(solved.switch_times[1][0], 0.5, epsilon = 1e-12);
+}
+
+#[test]
+fn the_chapter_schedule_is_its_own_solution_and_multi_switch_is_no_later() {
+    let model = report_model();
+    let flight = fly(&model, &thesis_schedule(&model), 4.5, 0.02).unwrap();
+    let reached = PhasePoint { x: flight.last().position[0], vx: flight.last().velocity[0] };
+    let one = pulse_intercept(&model, reached, 4.5, &config(), 0.02).unwrap();
+    assert_relative_eq!(one.switch_times[1][1], 2.9, epsilon = 1e-6);
+    let best = minimum_time(&model, reached, &one, 4, &config(), 0.02).unwrap();
+    assert!(best.final_time <= 4.5);
+    assert!(best.residual < 1e-6);
+    let check = fly(&model, &best.schedule, best.final_time, 0.02).unwrap();
+    assert!((check.last().position[0] - reached.x).abs() < 1e-3);
+}
+
+#[test]
+fn an_unreachable_point_is_a_typed_error() {
+    let model = report_model();
+    let far = PhasePoint { x: 1e6, vx: -5000.0 };
+    match pulse_intercept(&model, far, 4.5, &config(), 0.05) {
+        Err(Error::Unreachable { residual, .. }) => assert!(residual > 1.0),
+        other => panic!("expected Unreachable, got {other:?}"),
+    }
+    assert!(matches!(
+        minimum_time(
+            &model,
+            far,
+            &pulse_intercept(&model, THESIS_TARGET, 4.5, &config(), 0.05).unwrap(),
+            2,
+            &config(),
+            0.05
+        ),
+        Err(Error::InvalidCount { .. })
+    ));
+}
+
+#[test]
+fn every_flight_of_the_class_lies_in_the_region() {
+    let model = F8Model::thesis(Readings::default());
+    let region = ReachableRegion::compute(&model, &RegionConfig::new(0.05, 0.5, 3.0, 8, 2, 0.05).unwrap()).unwrap();
+    let (bx, bv) = region.bounds();
+    let raster = region.raster((bx.0 - 1.0, bx.1 + 1.0), (bv.0 - 1.0, bv.1 + 1.0), 60, 60).unwrap();
+    assert!(raster.fill_fraction() > 0.0);
+    for sheet in region.sheets() {
+        for row in sheet {
+            for p in row {
+                let c = ((p.x - raster.x_range.0) / (raster.x_range.1 - raster.x_range.0) * 60.0) as usize;
+                let r = ((p.vx - raster.vx_range.0) / (raster.vx_range.1 - raster.vx_range.0) * 60.0) as usize;
+                assert!(raster.filled[r.min(59) * 60 + c.min(59)]);
+            }
+        }
+    }
+    assert!(matches!(region.raster((0.0, 0.0), (0.0, 1.0), 10, 10), Err(Error::InvalidTime { .. })));
+    assert!(matches!(region.raster((0.0, 1.0), (0.0, 1.0), 0, 10), Err(Error::InvalidCount { .. })));
+}
