@@ -61,6 +61,14 @@ pub enum Error {
         /// Why it is required, for example `target.kind = "crossing"`.
         context: &'static str,
     },
+    /// A scenario field that the chosen kind does not use (a likely mistake).
+    #[error("{field} does not apply when {context}")]
+    FieldNotApplicable {
+        /// The field, for example `plant.inertia`.
+        field: &'static str,
+        /// The kind chosen, for example `plant.kind = "f8"`.
+        context: &'static str,
+    },
     /// The scenario text is not valid TOML or does not fit the scenario schema.
     #[error("scenario line {line}, field `{field}`: {message}")]
     ScenarioSyntax {
@@ -93,6 +101,9 @@ pub enum Error {
     /// An error from the `lti` crate.
     #[error(transparent)]
     Lti(#[from] lti::Error),
+    /// An error from the `f8` crate.
+    #[error(transparent)]
+    F8(#[from] f8::Error),
     /// An error from the `mintime` crate.
     #[error(transparent)]
     Mintime(#[from] mintime::Error),

@@ -73,7 +73,7 @@ pub use estimator::{
 pub use metrics::{Outcome, Trace, Turn, wilson_interval};
 pub use neuromuscular::{InputLimits, Neuromuscular, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
 pub use noise::NoiseRatio;
-pub use plant::{PitchPlant, Plant};
+pub use plant::{F8PitchPlant, PitchPlant, Plant};
 pub use selector::{
     LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains, Selector, SelectorInput,
 };

@@ -78,3 +78,108 @@ impl Plant for PitchPlant {
         self.limits
     }
 }
+
+/// The F-8 of Eq. 4.1 flown on its pitch channel: the pilot's input is the
+/// angle-of-attack rate command with its sign reversed (so that a positive
+/// input pitches the nose up, as the pitch model's torque does), roll rate
+/// is held at zero, and the pointing angle is the pitch angle x6 in radians
+/// (x6 and x4 converted from the model's angle unit).
+///
+/// The pitch channel of Eq. 4.1 is q' = -0.822 q + 0.002 x5 - 94.82 u2,
+/// theta' = q: apart from the small airspeed coupling, the pitch model
+/// J theta'' + B theta' = T with J = 1 / (94.82 c) and B = 0.822 J, where c
+/// converts the model's angle unit and input unit to radians and rad/s
+/// ([`F8PitchPlant::pitch_model`]); the pilots plan on that model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct F8PitchPlant {
+    model: f8::F8Model,
+    map: lti::Discrete<6, 2>,
+    limits: InputLimits,
+    radians_per_unit: f64,
+}
+
+impl F8PitchPlant {
+    /// The F-8 `model` stepped exactly (zero-order hold) every `dt` seconds.
+    ///
+    /// # Errors
+    /// A non-positive `dt`, and discretization failures.
+    pub fn new(model: f8::F8Model, dt: f64) -> Result<Self> {
+        crate::error::positive("dt", dt)?;
+        let map = model.command_plant().discretize(dt)?;
+        let limits = InputLimits::symmetric(model.limits().alpha_rate())?;
+        Ok(Self { model, map, limits, radians_per_unit: model.readings().radians_per_angle_unit() })
+    }
+
+    /// The F-8 model.
+    pub fn model(&self) -> &f8::F8Model {
+        &self.model
+    }
+
+    /// The equivalent pitch model theta'' = (T - B theta') / J of the pitch
+    /// channel in radians, for the pilots' planning.
+    ///
+    /// # Errors
+    /// Only if Eq. 4.1's constants were non-finite (never).
+    pub fn pitch_model(&self) -> Result<PitchModel> {
+        let b = f8::eq_4_1_b();
+        let a = f8::eq_4_1_a();
+        let gain = -b[(f8::PITCH_RATE, 1)] * self.model.readings().input_scale() * self.radians_per_unit;
+        let inertia = 1.0 / gain;
+        Ok(PitchModel::new(inertia, -a[(f8::PITCH_RATE, f8::PITCH_RATE)] * inertia)?)
+    }
+}
+
+impl Plant for F8PitchPlant {
+    type State = f8::BodyState;
+
+    fn initial(&self) -> f8::BodyState {
+        self.model.initial_state()
+    }
+
+    fn step(&self, x: &f8::BodyState, u: f64, dt: f64) -> f8::BodyState {
+        let input = f8::Input::new(0.0, -u);
+        if (dt - self.map.dt).abs() <= 1e-12 * dt {
+            self.map.step(x, &input)
+        } else {
+            lti::rk4_step(&mut |_, s: &f8::BodyState| self.model.derivative(s, &input), 0.0, x, dt)
+        }
+    }
+
+    fn pointing(&self, x: &f8::BodyState) -> (f64, f64) {
+        (x[f8::PITCH] * self.radians_per_unit, x[f8::PITCH_RATE] * self.radians_per_unit)
+    }
+
+    fn components(x: &f8::BodyState) -> &[f64] {
+        x.as_slice()
+    }
+
+    fn limits(&self) -> InputLimits {
+        self.limits
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f8_pitch_channel_matches_its_pitch_model() {
+        // Pure pitch response from trim under a constant input: the F-8 and its
+        // equivalent pitch model agree up to the weak airspeed coupling.
+        for angle_unit in [f8::AngleUnit::Radians, f8::AngleUnit::Degrees] {
+            let readings = f8::Readings { angle_unit, ..Default::default() };
+            let plant = F8PitchPlant::new(f8::F8Model::thesis(readings), 0.01).unwrap();
+            let pitch = plant.pitch_model().unwrap();
+            let mut x = plant.initial();
+            let mut y = Vector2::zeros();
+            for _ in 0..100 {
+                x = plant.step(&x, 0.02, 0.01);
+                y = pitch.response_unchecked(&y, 0.02, 0.01);
+            }
+            let (angle, rate) = plant.pointing(&x);
+            assert!((angle - y[0]).abs() < 1e-2 * y[0].abs(), "{angle} vs {}", y[0]);
+            assert!((rate - y[1]).abs() < 1e-2 * y[1].abs(), "{rate} vs {}", y[1]);
+            assert!(y[0] > 0.0, "a positive input pitches up");
+        }
+    }
+}

@@ -32,16 +32,17 @@
 
 use serde::Deserialize;
 
-use crate::engagement::{Engagement, EngagementSettings};
+use crate::engagement::{Engagement, EngagementSettings, MonteCarlo};
 use crate::error::{Error, Result};
 use crate::estimator::{EstimatorConfig, EstimatorSettings, TargetModel};
+use crate::metrics::Outcome;
 use crate::neuromuscular::{InputLimits, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
-use crate::plant::{PitchPlant, Plant};
+use crate::plant::{F8PitchPlant, PitchPlant, Plant};
 use crate::selector::{LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains};
 use crate::target::{Manoeuvre, Target};
 
 /// The plant kinds a scenario may name.
-pub const PLANT_KINDS: &[&str] = &["pitch"];
+pub const PLANT_KINDS: &[&str] = &["pitch", "f8"];
 /// The pilot kinds a scenario may name.
 pub const PILOT_KINDS: &[&str] = &["angle", "angle_rate", "full_estimate", "min_time"];
 /// The target kinds a scenario may name.
@@ -61,9 +62,50 @@ pub struct Scenario {
     /// Number of Monte Carlo samples (1 if not given).
     pub samples: usize,
     /// The engagement.
-    pub engagement: Engagement<PitchPlant>,
+    pub engagement: ScenarioEngagement,
     /// The pilot's selector.
     pub pilot: Pilot,
+}
+
+/// A scenario's engagement, on whichever plant it names.
+#[derive(Debug, Clone)]
+pub enum ScenarioEngagement {
+    /// The Chapter II pitch model.
+    Pitch(Engagement<PitchPlant>),
+    /// The F-8's pitch channel.
+    F8(Engagement<F8PitchPlant>),
+}
+
+impl ScenarioEngagement {
+    /// As [`Engagement::run`].
+    ///
+    /// # Errors
+    /// As [`Engagement::run`].
+    pub fn run(&self, pilot: &Pilot, seed: u64, sample: u64, record: bool) -> Result<Outcome> {
+        match self {
+            ScenarioEngagement::Pitch(e) => e.run(pilot, seed, sample, record),
+            ScenarioEngagement::F8(e) => e.run(pilot, seed, sample, record),
+        }
+    }
+
+    /// As [`Engagement::monte_carlo`].
+    ///
+    /// # Errors
+    /// As [`Engagement::monte_carlo`].
+    pub fn monte_carlo(&self, pilot: &Pilot, samples: usize, seed: u64) -> Result<MonteCarlo> {
+        match self {
+            ScenarioEngagement::Pitch(e) => e.monte_carlo(pilot, samples, seed),
+            ScenarioEngagement::F8(e) => e.monte_carlo(pilot, samples, seed),
+        }
+    }
+
+    /// The engagement's settings.
+    pub fn settings(&self) -> &EngagementSettings {
+        match self {
+            ScenarioEngagement::Pitch(e) => e.settings(),
+            ScenarioEngagement::F8(e) => e.settings(),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,6 +144,9 @@ struct RawPlant {
     torque_min: Option<f64>,
     angle: Option<f64>,
     rate: Option<f64>,
+    angle_unit: Option<String>,
+    input_unit: Option<String>,
+    airspeed: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -221,12 +266,6 @@ impl Scenario {
         if samples == 0 || samples > 10_000_000 {
             return Err(Error::InvalidCount { what: "samples", value: samples, reason: "must be 1 to 10^7" });
         }
-        let (plant, model) = build_plant(&raw.plant).map_err(|e| e.in_section("plant"))?;
-        let target = build_target(&raw.target).map_err(|e| e.in_section("target"))?;
-        let pilot = build_pilot(&raw.pilot, model, plant.limits()).map_err(|e| e.in_section("pilot"))?;
-        let estimator = build_estimator(&raw.estimator.unwrap_or_default()).map_err(|e| e.in_section("estimator"))?;
-        let neuromuscular =
-            build_neuromuscular(&raw.neuromuscular.unwrap_or_default()).map_err(|e| e.in_section("neuromuscular"))?;
         let e = raw.engagement.unwrap_or_default();
         let d = EngagementSettings::default();
         let settings = EngagementSettings {
@@ -238,7 +277,17 @@ impl Scenario {
             turn_probe: e.turn_probe.unwrap_or(d.turn_probe),
             delay_compensation: e.delay_compensation.unwrap_or(d.delay_compensation),
         };
-        let engagement = Engagement::new(settings, plant, target, estimator, neuromuscular).map_err(|e| {
+        let plant = build_plant(&raw.plant, settings.dt).map_err(|e| e.in_section("plant"))?;
+        let (model, limits) = match &plant {
+            BuiltPlant::Pitch(p) => (*p.model(), p.limits()),
+            BuiltPlant::F8(p) => (p.pitch_model().map_err(|e| e.in_section("plant"))?, p.limits()),
+        };
+        let target = build_target(&raw.target).map_err(|e| e.in_section("target"))?;
+        let pilot = build_pilot(&raw.pilot, model, limits).map_err(|e| e.in_section("pilot"))?;
+        let estimator = build_estimator(&raw.estimator.unwrap_or_default()).map_err(|e| e.in_section("estimator"))?;
+        let neuromuscular =
+            build_neuromuscular(&raw.neuromuscular.unwrap_or_default()).map_err(|e| e.in_section("neuromuscular"))?;
+        let place = |e: Error| {
             // A delay that is not a whole number of steps belongs to its own table.
             let section = match &e {
                 Error::NotMultipleOfStep { what: "reaction_delay", .. } => "neuromuscular",
@@ -246,7 +295,15 @@ impl Scenario {
                 _ => "engagement",
             };
             e.in_section(section)
-        })?;
+        };
+        let engagement = match plant {
+            BuiltPlant::Pitch(p) => ScenarioEngagement::Pitch(
+                Engagement::new(settings, p, target, estimator, neuromuscular).map_err(place)?,
+            ),
+            BuiltPlant::F8(p) => {
+                ScenarioEngagement::F8(Engagement::new(settings, p, target, estimator, neuromuscular).map_err(place)?)
+            }
+        };
         // `samples` was checked to be at most 10^7 above.
         Ok(Self {
             name: raw.name.unwrap_or_default(),
@@ -258,14 +315,42 @@ impl Scenario {
     }
 }
 
-fn build_plant(p: &RawPlant) -> Result<(PitchPlant, lti::PitchModel)> {
-    kind(&p.kind, "plant.kind", PLANT_KINDS)?;
+enum BuiltPlant {
+    Pitch(PitchPlant),
+    F8(F8PitchPlant),
+}
+
+fn build_plant(p: &RawPlant, dt: f64) -> Result<BuiltPlant> {
+    let unused = |given: bool, field: &'static str, context: &'static str| {
+        if given { Err(Error::FieldNotApplicable { field, context }) } else { Ok(()) }
+    };
+    if kind(&p.kind, "plant.kind", PLANT_KINDS)? == "f8" {
+        let context = "plant.kind = \"f8\"";
+        unused(p.inertia.is_some(), "plant.inertia", context)?;
+        unused(p.damping.is_some(), "plant.damping", context)?;
+        unused(p.torque_max.is_some(), "plant.torque_max", context)?;
+        unused(p.torque_min.is_some(), "plant.torque_min", context)?;
+        unused(p.angle.is_some() || p.rate.is_some(), "plant.angle and plant.rate", context)?;
+        let mut readings = f8::Readings::default();
+        if let Some(u) = &p.angle_unit {
+            readings.angle_unit = u.parse()?;
+        }
+        if let Some(u) = &p.input_unit {
+            readings.input_unit = u.parse()?;
+        }
+        if let Some(a) = &p.airspeed {
+            readings.airspeed = a.parse()?;
+        }
+        return Ok(BuiltPlant::F8(F8PitchPlant::new(f8::F8Model::thesis(readings), dt)?));
+    }
     let context = "plant.kind = \"pitch\"";
+    unused(p.angle_unit.is_some(), "plant.angle_unit", context)?;
+    unused(p.input_unit.is_some(), "plant.input_unit", context)?;
+    unused(p.airspeed.is_some(), "plant.airspeed", context)?;
     let model = lti::PitchModel::new(p.inertia.unwrap_or(1.0), p.damping.unwrap_or(1.0))?;
     let max = require(p.torque_max, "plant.torque_max", context)?;
     let limits = InputLimits::new(p.torque_min.unwrap_or(-max), max)?;
-    let plant = PitchPlant::new(model, limits, p.angle.unwrap_or(0.0), p.rate.unwrap_or(0.0))?;
-    Ok((plant, model))
+    Ok(BuiltPlant::Pitch(PitchPlant::new(model, limits, p.angle.unwrap_or(0.0), p.rate.unwrap_or(0.0))?))
 }
 
 fn build_manoeuvre(t: &RawTarget) -> Result<Manoeuvre> {

@@ -19,6 +19,8 @@ const FIG2_SAMPLES: usize = 200;
 const SWEEP_SAMPLES: usize = 80;
 /// Monte Carlo samples per pilot for the angular reading.
 const ANGULAR_SAMPLES: usize = 100;
+/// Monte Carlo samples per pilot on the F-8.
+const F8_SAMPLES: usize = 100;
 /// The attacker's torque bound: with J = B = 1 a turn rate of at most 0.3 rad/s (17 deg/s).
 const TORQUE: f64 = 0.3;
 
@@ -192,6 +194,7 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
         figure2_errors(&traces)?,
     );
     angular(ctx, &mut s)?;
+    f8_pitch(ctx, &mut s)?;
     sweep(ctx, &mut s)?;
     Ok(s)
 }
@@ -306,6 +309,91 @@ fn figure2_errors(traces: &[(usize, &str, Outcome)]) -> Result<String> {
     plot.series.push(Series::dashed("1 deg tolerance", vec![(0.0, tol), (10.0, tol)], 7));
     plot.series.push(Series::dashed("", vec![(0.0, -tol), (10.0, -tol)], 7));
     lines(&plot)
+}
+
+/// The same pilots on the F-8's pitch channel (Eq. 4.1), planning on its equivalent pitch model.
+fn f8_pitch(ctx: &Context, s: &mut Section) -> Result<()> {
+    let readings = f8::Readings { angle_unit: f8::AngleUnit::Degrees, ..Default::default() };
+    let dt = EngagementSettings::default().dt;
+    let plant = director::F8PitchPlant::new(f8::F8Model::thesis(readings), dt)?;
+    let m = plant.pitch_model()?;
+    let bound = plant.model().limits().alpha_rate();
+    s.text(format!(
+        "The F-8 of Eq. 4.1 on its pitch channel: the pilot's input is the angle-of-attack rate (|u2| <= {} rad/s, \
+         sign reversed so positive pitches up), the pointing angle is the pitch angle x6, read as degrees (the \
+         `f8` crate's `AngleUnit::Degrees`; under radians the same limit would allow 94.82 x 0.05 = 4.7 rad/s^2 of \
+         pitch acceleration). Apart from the weak airspeed coupling the channel is the pitch model with \
+         J = {} and B = {} (in radians and rad/s), on which the pilots plan. Target: 0.03 rad above the nose, \
+         rising at 0.02 rad/s and slowing at 0.005 rad/s^2; 8 s; turn sign +1 is nose up.",
+        fmt_num(bound),
+        fmt_num(m.inertia()),
+        fmt_num(m.damping())
+    ));
+    let target = Target::Angular { angle: 0.03, rate: 0.02, manoeuvre: Manoeuvre::Constant { acceleration: -0.005 } };
+    let settings = EngagementSettings { duration: 8.0, ..Default::default() };
+    let make = |noisy: bool| -> Result<Engagement<director::F8PitchPlant>> {
+        let d = EstimatorSettings::default();
+        let estimator = EstimatorConfig::new(EstimatorSettings {
+            observation_noise_db: if noisy { d.observation_noise_db } else { None },
+            ..d
+        })?;
+        let h = NeuromuscularSettings::default();
+        let hand = NeuromuscularSettings { motor_noise_db: if noisy { h.motor_noise_db } else { None }, ..h };
+        Ok(Engagement::new(settings, plant, target, estimator, NeuromuscularConfig::new(hand)?)?)
+    };
+    let (clean, noisy) = (make(false)?, make(true)?);
+    let g = PursuitGains::default();
+    let pilots = [
+        ("LOS angle only", Pilot::Linear(LinearPilot::new(LinearLaw::AngleOnly, m, g))),
+        ("LOS angle + rate", Pilot::Linear(LinearPilot::new(LinearLaw::AngleRate, m, g))),
+        ("whole estimate, linear", Pilot::Linear(LinearPilot::new(LinearLaw::FullEstimate, m, g))),
+        ("director (min-time)", Pilot::MinTime(MinTimePilot::new(MinTimeSettings::default(), m, -bound, bound)?)),
+    ];
+    let bar = ctx.progress(pilots.len() as u64, "director: F-8 pitch channel");
+    let mut rows = Vec::new();
+    for (label, pilot) in &pilots {
+        let o = clean.run(pilot, SEED, 0, false)?;
+        let mc = noisy.monte_carlo(pilot, F8_SAMPLES, SEED)?;
+        let key = pilot.name();
+        if let Some(t) = o.acquisition_time {
+            s.ours(
+                &format!("director.f8.{key}.acquisition_time"),
+                &format!("{label}: F-8 time to acquisition, noise-free"),
+                "s",
+                t,
+                "",
+            );
+        }
+        s.ours(
+            &format!("director.f8.{key}.p_intercept"),
+            &format!("{label}: F-8 probability of acquisition within 8 s, {F8_SAMPLES} noisy runs"),
+            "1",
+            mc.probability,
+            &format!("95% Wilson interval {}-{}", fmt_num(mc.interval.0), fmt_num(mc.interval.1)),
+        );
+        rows.push(vec![
+            (*label).to_string(),
+            o.turn.name().replace("left", "nose up").replace("right", "nose down"),
+            acquisition_text(&o),
+            fmt_num(o.control_energy),
+            interval_text(&mc),
+            mc.mean_acquisition_time.map_or_else(|| "-".into(), fmt_num),
+        ]);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    s.table(
+        &[
+            "pilot",
+            "first move",
+            "acquisition (s), noise-free",
+            "energy (rad^2/s)",
+            "P(acquire), noisy (95% CI)",
+            "mean acquisition (s), noisy",
+        ],
+        rows,
+    );
+    Ok(())
 }
 
 /// Reaction delay and neuromotor lag against acquisition time and probability.

@@ -72,3 +72,28 @@ fn bad_scenarios_name_the_field() {
         assert!(!e.to_string().contains('\n'), "one line: {e}");
     }
 }
+
+#[test]
+fn an_f8_scenario_flies_the_pitch_channel() {
+    let text = r#"
+[plant]
+kind = "f8"
+angle_unit = "deg"
+[target]
+kind = "angular"
+angle = 0.02
+rate = 0.01
+[pilot]
+kind = "min_time"
+[engagement]
+duration = 4.0
+"#;
+    let s = Scenario::parse(text).unwrap();
+    assert!(matches!(s.engagement, director::scenario::ScenarioEngagement::F8(_)));
+    let out = s.engagement.run(&s.pilot, 1, 0, false).unwrap();
+    assert!(out.rms_error.is_finite());
+    let e = err(&text.replace("angle_unit = \"deg\"", "inertia = 2.0"));
+    assert!(e.to_string().contains("plant.inertia does not apply"), "{e}");
+    let e = err(&text.replace("\"deg\"", "\"furlongs\""));
+    assert!(e.to_string().contains("[plant]") && e.to_string().contains("furlongs"), "{e}");
+}
