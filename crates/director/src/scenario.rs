@@ -70,10 +70,10 @@ pub struct Scenario {
 /// A scenario's engagement, on whichever plant it names.
 #[derive(Debug, Clone)]
 pub enum ScenarioEngagement {
-    /// The Chapter II pitch model.
-    Pitch(Engagement<PitchPlant>),
+    /// The Chapter II pitch model (both variants boxed: an engagement carries its stages' configurations).
+    Pitch(Box<Engagement<PitchPlant>>),
     /// The F-8's pitch channel.
-    F8(Engagement<F8PitchPlant>),
+    F8(Box<Engagement<F8PitchPlant>>),
 }
 
 impl ScenarioEngagement {
@@ -297,12 +297,12 @@ impl Scenario {
             e.in_section(section)
         };
         let engagement = match plant {
-            BuiltPlant::Pitch(p) => ScenarioEngagement::Pitch(
+            BuiltPlant::Pitch(p) => ScenarioEngagement::Pitch(Box::new(
                 Engagement::new(settings, p, target, estimator, neuromuscular).map_err(place)?,
-            ),
-            BuiltPlant::F8(p) => {
-                ScenarioEngagement::F8(Engagement::new(settings, p, target, estimator, neuromuscular).map_err(place)?)
-            }
+            )),
+            BuiltPlant::F8(p) => ScenarioEngagement::F8(Box::new(
+                Engagement::new(settings, *p, target, estimator, neuromuscular).map_err(place)?,
+            )),
         };
         // `samples` was checked to be at most 10^7 above.
         Ok(Self {
@@ -317,7 +317,7 @@ impl Scenario {
 
 enum BuiltPlant {
     Pitch(PitchPlant),
-    F8(F8PitchPlant),
+    F8(Box<F8PitchPlant>),
 }
 
 fn build_plant(p: &RawPlant, dt: f64) -> Result<BuiltPlant> {
@@ -341,7 +341,7 @@ fn build_plant(p: &RawPlant, dt: f64) -> Result<BuiltPlant> {
         if let Some(a) = &p.airspeed {
             readings.airspeed = a.parse()?;
         }
-        return Ok(BuiltPlant::F8(F8PitchPlant::new(f8::F8Model::thesis(readings), dt)?));
+        return Ok(BuiltPlant::F8(Box::new(F8PitchPlant::new(f8::F8Model::thesis(readings), dt)?)));
     }
     let context = "plant.kind = \"pitch\"";
     unused(p.angle_unit.is_some(), "plant.angle_unit", context)?;
