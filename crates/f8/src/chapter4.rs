@@ -89,32 +89,62 @@ fn unreachable_error(target: PhasePoint, final_time: f64, e: mintime::Error) -> 
     }
 }
 
-/// Chapter IV's one-switch schedule that reaches `target` at `final_time`:
-/// u2 = +limit for the first `THESIS_PULSE` s (kept fixed, as the chapter
-/// applies it), zero until a switch time t1, -limit until t2, zero after;
-/// t1 and t2 are found by `mintime` starting from the thesis's 2.9 s and
-/// 3.4 s (two equations, x and vx, in two unknowns).
+/// Which unknowns of the chapter's pulse-coast-pulse schedule the optimizer solves for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PulseFreedom {
+    /// The chapter's class: both pulses last `THESIS_PULSE` s; the switch
+    /// time t1 and the intercept time tf are found (two unknowns for the two
+    /// equations x = x*, vx = vx*).
+    ChapterPulses,
+    /// The intercept time is held at the given time; the first pulse stays
+    /// `THESIS_PULSE` s and the switch time t1 and the end t2 of the second
+    /// pulse are found.
+    FixedInterceptTime,
+}
+
+/// Chapter IV's one-switch schedule that reaches `target`: u2 = +limit for
+/// the first `THESIS_PULSE` s, zero until a switch time t1, -limit until t2,
+/// zero until the intercept time tf. `mintime`'s Levenberg-Marquardt solves
+/// for the unknowns `freedom` names, starting from the chapter's t1 = 2.9 s,
+/// t2 = 3.4 s and tf = `final_time` (held there under
+/// [`PulseFreedom::FixedInterceptTime`]).
 ///
 /// # Errors
-/// [`Error::Unreachable`] with the best residual when no such t1, t2 exist
-/// near the start; [`Error::Mintime`] for other optimizer failures.
+/// [`Error::Unreachable`] with the best residual when the solver cannot meet
+/// the target from the start; [`Error::Mintime`] for other optimizer failures.
 pub fn pulse_intercept(
     model: &F8Model,
     target: PhasePoint,
+    freedom: PulseFreedom,
     final_time: f64,
     config: &SwitchConfig,
     max_step: f64,
 ) -> Result<Solved> {
     let r = model.limits().roll_rate();
     let a = model.limits().alpha_rate();
-    let channels =
-        [InputChannel::with_levels(-r, r, vec![0.0])?, InputChannel::bang_off_bang(-a, a, true, 3)?.freeze(0)?];
+    let mut u2 = InputChannel::bang_off_bang(-a, a, true, 3)?.freeze(0)?;
+    if freedom == PulseFreedom::ChapterPulses {
+        u2 = u2.freeze(2)?;
+    }
+    let channels = [InputChannel::with_levels(-r, r, vec![0.0])?, u2];
     let problem = xplane_problem(model, target, channels, max_step)?;
     let start = mintime::Schedule::new(
         [vec![], vec![THESIS_PULSE, THESIS_SWITCH_TIME - THESIS_PULSE, THESIS_PULSE]],
         final_time,
     );
-    let (solved, _) = problem.solve_feasible(&start, config).map_err(|e| unreachable_error(target, final_time, e))?;
+    let solved = match freedom {
+        PulseFreedom::ChapterPulses => {
+            problem.solve_feasible(&start, config).map_err(|e| unreachable_error(target, final_time, e))?.0
+        }
+        PulseFreedom::FixedInterceptTime => {
+            // `minimize_time` first solves at the start's own final time; a
+            // time tolerance far above any step stops it there, which is the
+            // fixed-time solve (50 iterations and difference step 1e-6, the
+            // optimizer's defaults).
+            let fixed = SwitchConfig::new(config.tolerance(), 50, 1, 1e9, 1e-6)?;
+            problem.minimize_time(&start, &fixed).map_err(|e| unreachable_error(target, final_time, e))?.schedule
+        }
+    };
     to_schedule(&problem, &solved)
 }
 
@@ -132,46 +162,73 @@ fn alternating_from_zero(bound: f64, switches: usize) -> Vec<f64> {
 /// The multi-switch minimum-time schedule with both inputs: from the
 /// feasible one-switch schedule `start` (u2 only), `mintime` lowers the
 /// final time with `switches` switches per input: u2 stepping through
-/// +a, 0, -a, 0, +a, ... and u1 through 0, +r, 0, -r, ... (zero-level arcs
-/// may shrink to nothing, which leaves a bang-bang schedule). The extra
-/// arcs start with zero length at the middle of the last coast (u2) and of
-/// the flight (u1), so the start is exactly the one-switch schedule.
+/// +a, 0, -a, 0, +a, ... and u1 through 0, +r, 0, -r, ... or 0, -r, 0, +r, ...
+/// (zero-level arcs may shrink to nothing, which leaves a bang-bang
+/// schedule). The extra arcs start with zero length, so every start is
+/// exactly the one-switch schedule: u2's at the middle of its last coast,
+/// u1's at each of `roll_starts` (fractions of the final time) with either
+/// sign first. The earliest of these continuations is returned; each is a
+/// local method, so this is a multi-start local minimum, not a certificate.
 ///
 /// # Errors
-/// [`Error::InvalidCount`] for fewer than 4 switches; the errors of `mintime`.
+/// [`Error::InvalidCount`] for fewer than 4 switches or no roll starts,
+/// [`Error::InvalidTime`] for a roll start outside [0, 1]; the errors of
+/// `mintime` (only when every start fails).
 pub fn minimum_time(
     model: &F8Model,
     target: PhasePoint,
     start: &Solved,
     switches: usize,
+    roll_starts: &[f64],
     config: &SwitchConfig,
     max_step: f64,
 ) -> Result<Solved> {
     if !(4..=40).contains(&switches) {
-        return Err(Error::InvalidCount { what: "switches per input", value: switches, requirement: "in 3..=40" });
+        return Err(Error::InvalidCount { what: "switches per input", value: switches, requirement: "in 4..=40" });
+    }
+    if roll_starts.is_empty() {
+        return Err(Error::InvalidCount { what: "roll starts", value: 0, requirement: "at least 1" });
+    }
+    if let Some(bad) = roll_starts.iter().find(|f| !(0.0..=1.0).contains(*f)) {
+        return Err(Error::InvalidTime { what: "roll start fraction", value: *bad, requirement: "in [0, 1]" });
     }
     let r = model.limits().roll_rate();
     let a = model.limits().alpha_rate();
-    let channels = [
-        InputChannel::with_levels(-r, r, alternating_from_zero(r, switches))?,
-        InputChannel::bang_off_bang(-a, a, true, switches)?,
-    ];
-    let problem = xplane_problem(model, target, channels, max_step)?;
     let tf = start.final_time;
     let d2 = start.switching.durations(1);
     let mut u2 = vec![0.0; switches];
     let used = d2.len().min(3);
     u2[..used].copy_from_slice(&d2[..used]);
     let end_of_pulses: f64 = u2.iter().sum();
-    if switches > 3 {
-        u2[3] = 0.5 * (tf - end_of_pulses).max(0.0);
+    u2[3] = 0.5 * (tf - end_of_pulses).max(0.0);
+    let mut best: Option<Solved> = None;
+    let mut last_error = None;
+    for sign in [1.0, -1.0] {
+        let channels = [
+            InputChannel::with_levels(-r, r, alternating_from_zero(sign * r, switches))?,
+            InputChannel::bang_off_bang(-a, a, true, switches)?,
+        ];
+        let problem = xplane_problem(model, target, channels, max_step)?;
+        for &fraction in roll_starts {
+            let mut u1 = vec![0.0; switches];
+            u1[0] = fraction * tf;
+            let initial = mintime::Schedule::new([u1, u2.clone()], tf);
+            match problem.minimize_time(&initial, config) {
+                Ok(solution) => {
+                    let mut out = to_schedule(&problem, &solution.schedule)?;
+                    out.residual = solution.residual;
+                    out.start_final_time = solution.start_final_time;
+                    if best.as_ref().is_none_or(|b| out.final_time < b.final_time) {
+                        best = Some(out);
+                    }
+                }
+                Err(e) => last_error = Some(unreachable_error(target, tf, e)),
+            }
+        }
     }
-    let mut u1 = vec![0.0; switches];
-    u1[0] = 0.5 * tf;
-    let initial = mintime::Schedule::new([u1, u2], tf);
-    let solution = problem.minimize_time(&initial, config).map_err(|e| unreachable_error(target, tf, e))?;
-    let mut out = to_schedule(&problem, &solution.schedule)?;
-    out.residual = solution.residual;
-    out.start_final_time = solution.start_final_time;
-    Ok(out)
+    match (best, last_error) {
+        (Some(b), _) => Ok(b),
+        (None, Some(e)) => Err(e),
+        (None, None) => Err(Error::InvalidCount { what: "roll starts", value: 0, requirement: "at least 1" }),
+    }
 }

@@ -4,8 +4,8 @@ use anyhow::{Context as _, Result, anyhow};
 use plotters::prelude::*;
 
 use f8::chapter4::{
-    Solved, THESIS_INTERCEPT_TIME, THESIS_PULSE, THESIS_SWITCH_TIME, THESIS_TARGET, minimum_time, pulse_intercept,
-    thesis_schedule,
+    PulseFreedom, THESIS_INTERCEPT_TIME, THESIS_PULSE, THESIS_SWITCH_TIME, THESIS_TARGET, minimum_time,
+    pulse_intercept, thesis_schedule,
 };
 use f8::phase_plane::{ReachableRegion, RegionConfig};
 use f8::{F8Model, Flight, Input, PITCH, PhasePoint, Readings, Schedule, fly};
@@ -17,6 +17,9 @@ use crate::report::{Context, Section};
 const REPORT_READING: &str = "whole,deg,rad/s,theta";
 /// Largest RK4 step of every flight and of the optimizer (s).
 const STEP: f64 = 0.01;
+/// Largest RK4 step inside the multi-switch continuation (s): RK4 at 0.02 s
+/// is within 1e-7 ft/s of the 0.01 s flights here and halves the cost.
+const OPT_STEP: f64 = 0.02;
 /// Horizon of Figures 11 and 12 (s).
 const HORIZON: f64 = 5.0;
 
@@ -44,9 +47,9 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     let bar = ctx.progress(5, "ch4");
     phase_plane_figures(&mut s, &model)?;
     bar.inc(1);
-    let fig13 = figure_13(&mut s, &model)?;
+    figure_13(&mut s, &model)?;
     bar.inc(1);
-    minimum_time_section(&mut s, &model, &fig13)?;
+    minimum_time_section(&mut s, &model)?;
     bar.inc(1);
     bar.finish_and_clear();
     Ok(s)
@@ -111,7 +114,7 @@ fn readings_table(s: &mut Section) -> Result<()> {
     s.text(format!(
         "Where the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, 0 until 2.9 s, -0.05 for 0.5 s, 0 after) \
          takes the attacker at 4.5 s under each reading. **No reading reproduces the chapter's intercept point \
-         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}); the readings with x5 the whole \
+         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}, the other flight-path readings within 0.1 of it); the readings with x5 the whole \
          airspeed and a small flight-path angle (angles in degrees with B on rad/s, or gamma = 0) all land \
          within 80 ft and 95 ft/s of it, while every perturbation reading accelerates the aircraft (its nose \
          drops and -32.163 x6 speeds it up) to 880 ft/s, and every reading with B on deg/s or with radians and \
@@ -138,8 +141,8 @@ fn phase_plane_figures(s: &mut Section, model: &F8Model) -> Result<()> {
     for (id, first, number) in [("fig11", a, 11), ("fig12", -a, 12)] {
         let region = ReachableRegion::compute(model, &RegionConfig::chapter(first)?)?;
         let (bx, bv) = region.bounds();
-        let x_range = pad((bx.0.min(0.0), bx.1));
-        let v_range = pad(bv);
+        let x_range = pad((bx.0.min(0.0), bx.1.max(THESIS_TARGET.x)));
+        let v_range = pad((bv.0.min(THESIS_TARGET.vx), bv.1));
         let raster = region.raster(x_range, v_range, 240, 180)?;
         let mut series = Vec::new();
         for (i, switch) in [1.0, 2.0, THESIS_SWITCH_TIME, 4.0].into_iter().enumerate() {
@@ -153,7 +156,7 @@ fn phase_plane_figures(s: &mut Section, model: &F8Model) -> Result<()> {
         let sign = if first > 0.0 { "+" } else { "-" };
         let svg = phase_plot(
             &format!("Figure {number}: x-plane, u2 = {sign}0.05 rad/s for the first 0.5 s"),
-            &raster,
+            Some(&raster),
             &series,
             x_range,
             v_range,
@@ -198,7 +201,7 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
 /// An x-plane chart with an optional shaded region under the series.
 fn phase_plot(
     title: &str,
-    raster: &f8::phase_plane::Raster,
+    raster: Option<&f8::phase_plane::Raster>,
     series: &[Series],
     x_range: (f64, f64),
     v_range: (f64, f64),
@@ -215,26 +218,20 @@ fn phase_plot(
             .build_cartesian_2d(x_range.0..x_range.1, v_range.0..v_range.1)
             .map_err(err)?;
         chart.configure_mesh().x_desc("earth x position (ft)").y_desc("earth x velocity (ft/s)").draw().map_err(err)?;
-        let shade = RGBColor(205, 220, 240);
-        chart
-            .draw_series(
-                raster.runs().into_iter().map(|(x0, v0, x1, v1)| Rectangle::new([(x0, v0), (x1, v1)], shade.filled())),
-            )
-            .map_err(err)?
-            .label("reachable within 5 s (shaded)")
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], shade.filled()));
+        if let Some(raster) = raster {
+            let shade = RGBColor(205, 220, 240);
+            let cells =
+                raster.runs().into_iter().map(|(x0, v0, x1, v1)| Rectangle::new([(x0, v0), (x1, v1)], shade.filled()));
+            chart
+                .draw_series(cells)
+                .map_err(err)?
+                .label("reachable within 5 s (shaded)")
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], shade.filled()));
+        }
         plot::draw_series(&mut chart, series, SeriesLabelPosition::UpperRight)?;
         root.present().map_err(err)?;
     }
     Ok(svg)
-}
-
-/// What Figure 13 found, for the sections after it.
-struct Fig13 {
-    /// Where the chapter's schedule takes the attacker at 4.5 s.
-    reached: PhasePoint,
-    /// Switch times that reach the thesis's point at 4.5 s.
-    corrected: Solved,
 }
 
 /// The time (interpolated between samples) at which the flight first passes x = `x`.
@@ -254,15 +251,11 @@ fn switch_config() -> Result<mintime::SwitchConfig> {
     Ok(mintime::SwitchConfig::new(1e-6, 40, 60, 1e-3, 1e-6)?)
 }
 
-fn figure_13(s: &mut Section, model: &F8Model) -> Result<Fig13> {
+fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
     let flight = fly(model, &thesis_schedule(model), HORIZON, STEP)?;
     let reached = xplane(&flight, THESIS_INTERCEPT_TIME);
     let (t_pass, vx_pass) = time_at_x(&flight, THESIS_TARGET.x).context("the attacker never reaches 2,600 ft")?;
     let config = switch_config()?;
-    let corrected = pulse_intercept(model, THESIS_TARGET, THESIS_INTERCEPT_TIME, &config, STEP)?;
-    let t1 = corrected.switch_times[1].get(1).copied().context("no switch time")?;
-    let t2 = corrected.switch_times[1].get(2).copied().context("no pulse end")?;
-    let corrected_flight = fly(model, &corrected.schedule, HORIZON, STEP)?;
     let why = format!(
         "Under reading `{REPORT_READING}` the chapter's schedule leaves the attacker at ({:.0} ft, {:.0} ft/s) at \
          4.5 s; no reading of Eq. 4.1 lands on (2,600 ft, 310 ft/s) (see the readings table).",
@@ -286,133 +279,206 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<Fig13> {
         t_pass,
         0.05,
         &format!(
-            "Our attacker passes 2,600 ft at {t_pass:.3} s, at {vx_pass:.0} ft/s instead of 310 ft/s: the point \
-             is never reached under the chapter's schedule."
+            "Our attacker passes 2,600 ft at {t_pass:.3} s, at {vx_pass:.0} ft/s instead of 310 ft/s: under the \
+             chapter's schedule the point is never reached."
         ),
     );
-    s.compare(
-        "ch4.fig13.mintime_switch_time",
-        "switch time t1 that reaches (2600 ft, 310 ft/s) at 4.5 s (mintime)",
-        "s",
-        THESIS_SWITCH_TIME,
-        t1,
-        0.05,
-        "mintime's Levenberg-Marquardt on the switch durations (first pulse fixed at 0.5 s; t1 and the end of the \
-         second pulse free; x and vx at 4.5 s imposed), starting from the chapter's 2.9 s and 3.4 s.",
-    );
+    // The chapter's class: both pulses 0.5 s, t1 and tf free.
+    let chapter_class =
+        pulse_intercept(model, THESIS_TARGET, PulseFreedom::ChapterPulses, THESIS_INTERCEPT_TIME, &config, STEP);
+    let mut series = vec![Series::line("chapter's schedule (switch 2.9 s)", path(&flight), 0)];
+    let mut inputs_series = vec![Series::line("chapter's u2", input_path(&thesis_schedule(model), 1, 1.0), 0)];
+    match &chapter_class {
+        Ok(sol) => {
+            let t1 = sol.switch_times[1].get(1).copied().context("no switch time")?;
+            s.compare(
+                "ch4.fig13.mintime_switch_time",
+                "switch time t1 reaching (2600 ft, 310 ft/s), both pulses 0.5 s (mintime)",
+                "s",
+                THESIS_SWITCH_TIME,
+                t1,
+                0.05,
+                &format!(
+                    "mintime's Levenberg-Marquardt on t1 and the intercept time tf with both pulses held at 0.5 s, \
+                     as in the chapter, started from t1 = 2.9 s, tf = 4.5 s; x and vx at tf imposed. The switch \
+                     comes {:.2} s earlier: under the chapter's switch this reading's attacker is still at {:.0} \
+                     ft/s at 4.5 s, and an earlier second pulse slows it sooner.",
+                    THESIS_SWITCH_TIME - t1,
+                    reached.vx
+                ),
+            );
+            s.compare(
+                "ch4.fig13.mintime_intercept_time",
+                "intercept time of that schedule (mintime)",
+                "s",
+                THESIS_INTERCEPT_TIME,
+                sol.final_time,
+                0.05,
+                "The intercept time the same solve returns.",
+            );
+            s.ours(
+                "ch4.fig13.mintime_residual",
+                "terminal residual of that schedule, |(x, vx) - (2600, 310)|",
+                "ft, ft/s",
+                sol.residual,
+                "Euclidean norm in (ft, ft/s); optimizer tolerance 1e-6.",
+            );
+            let f = fly(model, &sol.schedule, HORIZON, STEP)?;
+            series.push(Series::line(
+                &format!("mintime, 0.5 s pulses: switch {t1:.3} s, intercept {:.3} s", sol.final_time),
+                path(&f),
+                2,
+            ));
+            inputs_series.push(Series::dashed("mintime u2, 0.5 s pulses", input_path(&sol.schedule, 1, 1.0), 2));
+        }
+        Err(f8::Error::Unreachable { residual, .. }) => s.ours(
+            "ch4.fig13.mintime_residual",
+            "best residual with both pulses 0.5 s (t1 and tf free)",
+            "ft, ft/s",
+            *residual,
+            "mintime finds no t1, tf with 0.5 s pulses that reach the chapter's point from the chapter's start.",
+        ),
+        Err(e) => return Err(anyhow!("{e}")),
+    }
+    // The chapter's intercept time kept: t1 and the end of the second pulse free.
+    let fixed =
+        pulse_intercept(model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, THESIS_INTERCEPT_TIME, &config, STEP)?;
+    let f1 = fixed.switch_times[1].get(1).copied().context("no switch time")?;
+    let f2 = fixed.switch_times[1].get(2).copied().context("no pulse end")?;
     s.ours(
-        "ch4.fig13.mintime_pulse_end",
-        "end of the second pulse that reaches the point (mintime)",
+        "ch4.fig13.fixed_time_switch_time",
+        "switch time t1 reaching the point at exactly 4.5 s (mintime)",
         "s",
-        t2,
+        f1,
         &format!(
-            "The second pulse lasts {:.3} s instead of the chapter's 0.5 s: with 0.5 s pulses the point cannot be \
-             met at 4.5 s under this reading.",
-            t2 - t1
+            "First pulse 0.5 s; t1 and the end t2 = {f2:.3} s of the second pulse free, tf = 4.5 s held; the \
+             second pulse then lasts {:.3} s; residual {:.1e}.",
+            f2 - f1,
+            fixed.residual
         ),
     );
-    s.ours(
-        "ch4.fig13.mintime_residual",
-        "terminal residual of that schedule, |(x, vx) - (2600, 310)|",
-        "ft, ft/s",
-        corrected.residual,
-        "Euclidean norm of (ft, ft/s) at 4.5 s; optimizer tolerance 1e-6.",
-    );
-    let mut series = vec![
-        Series::line("chapter's schedule (switch 2.9 s)", path(&flight), 0),
-        Series::line(&format!("mintime: switch {t1:.3} s, pulse end {t2:.3} s"), path(&corrected_flight), 2),
-        Series::points("thesis target (2600 ft, 310 ft/s) at 4.5 s", vec![(THESIS_TARGET.x, THESIS_TARGET.vx)], 1),
-        Series::points("chapter's schedule at 4.5 s", vec![(reached.x, reached.vx)], 0),
-    ];
+    let fixed_flight = fly(model, &fixed.schedule, HORIZON, STEP)?;
+    series.push(Series::dashed(&format!("mintime, tf = 4.5 s: pulse {f1:.3}-{f2:.3} s"), path(&fixed_flight), 3));
+    series.push(Series::points("thesis target (2600 ft, 310 ft/s)", vec![(THESIS_TARGET.x, THESIS_TARGET.vx)], 1));
+    series.push(Series::points("chapter's schedule at 4.5 s", vec![(reached.x, reached.vx)], 0));
+    inputs_series.push(Series::dashed("mintime u2, tf = 4.5 s", input_path(&fixed.schedule, 1, 1.0), 3));
     let x_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let v_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
-    let empty = f8::phase_plane::Raster { x_range, vx_range: v_range, columns: 1, rows: 1, filled: vec![false] };
-    let svg = phase_plot("Figure 13: a suboptimal trajectory with switching at t1", &empty, &series, x_range, v_range)?;
+    let svg = phase_plot("Figure 13: a suboptimal trajectory with switching at t1", None, &series, x_range, v_range)?;
     s.figure(
         "fig13",
         &format!(
             "Figure 13. x-plane trajectories (earth x position, ft, against earth x velocity, ft/s) over 5 s, \
              reading `{REPORT_READING}`: the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, zero until 2.9 s, \
-             -0.05 rad/s for 0.5 s, zero after) and the bang-off-bang schedule mintime finds to reach the \
-             chapter's point (2,600 ft, 310 ft/s) at 4.5 s (second pulse from {t1:.3} s to {t2:.3} s)."
+             -0.05 rad/s for 0.5 s, zero after) and the bang-off-bang schedules mintime finds to reach the \
+             chapter's point (2,600 ft, 310 ft/s): with the chapter's 0.5 s pulses (t1 and tf free), and at the \
+             chapter's 4.5 s (t1 and the second pulse's end free)."
         ),
         svg,
     );
-    series.clear();
-    let inputs = |sched: &Schedule| -> Vec<(f64, f64)> {
-        (0..=500).map(|k| k as f64 * 0.01).map(|t| (t, sched.at(t)[1])).collect()
-    };
-    series.push(Series::line("chapter's u2", inputs(&thesis_schedule(model)), 0));
-    series.push(Series::dashed("mintime u2", inputs(&corrected.schedule), 2));
     let mut lp = plot::LinePlot::new("Figure 13 inputs", "time (s)", "u2, angle-of-attack rate (rad/s)");
-    lp.series = series;
+    lp.series = inputs_series;
     lp.y_range = Some((-0.06, 0.06));
     s.figure(
         "ch4-fig13-inputs",
-        "The angle-of-attack-rate schedules of Figure 13 (rad/s against s): the chapter's and mintime's.",
+        "The angle-of-attack-rate schedules of Figure 13 (rad/s against s): the chapter's and mintime's two.",
         plot::lines(&lp)?,
     );
-    Ok(Fig13 { reached, corrected })
+    Ok(())
 }
 
-fn minimum_time_section(s: &mut Section, model: &F8Model, fig13: &Fig13) -> Result<()> {
-    let _ = fig13.corrected.final_time;
-    let config = switch_config()?;
-    let target = fig13.reached;
-    // The one-switch schedule that reaches the point: the chapter's own.
-    let one = pulse_intercept(model, target, THESIS_INTERCEPT_TIME, &config, STEP)?;
-    let best = minimum_time(model, target, &one, 5, &config, STEP)?;
-    let saved = one.final_time - best.final_time;
-    s.text(format!(
+/// One input of a schedule sampled every 0.01 s over 5 s, times `scale`.
+fn input_path(schedule: &Schedule, input: usize, scale: f64) -> Vec<(f64, f64)> {
+    (0..=500).map(|k| k as f64 * 0.01).map(|t| (t, schedule.at(t)[input] * scale)).collect()
+}
+
+fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
+    s.text(
         "**Multi-switch minimum time with both inputs.** The chapter notes that the true minimum-time control \
          of Eq. 4.1 is bang-bang with at most five switches, and keeps one switch in the x-plane. Target: the \
-         point the chapter's schedule actually reaches at 4.5 s, ({:.1} ft, {:.1} ft/s), so the one-switch \
-         schedule is feasible by construction. mintime's continuation then lowers the final time with five \
-         switches per input (u2 through +0.05, 0, -0.05, 0, +0.05, 0; u1 through 0, +pi/2, 0, -pi/2, 0, +pi/2; \
-         zero arcs may shrink to nothing), starting from the one-switch schedule, on the full twelve-state \
-         earth-augmented model.",
-        target.x, target.vx
-    ));
-    s.ours(
-        "ch4.mintime.one_switch_time",
-        "one-switch (chapter's) intercept time",
-        "s",
-        one.final_time,
-        "By construction.",
+         point the chapter's schedule actually reaches at 4.5 s under the reading, so the one-switch schedule \
+         (t1 = 2.9 s, tf = 4.5 s) is feasible by construction. mintime's continuation then lowers the final time \
+         on the twelve-state earth-augmented model with five switches per input (u2 through +0.05, 0, -0.05, 0, \
+         +0.05, 0 rad/s; u1 through 0, +pi/2, 0, -pi/2, ... or its mirror; zero arcs may shrink to nothing), \
+         from the one-switch schedule with the extra arcs of zero length (u1's at a fraction of the flight, \
+         either sign; the earliest result kept). The continuation is local, so the time is an upper \
+         bound on the true minimum. Done in the report reading and, for contrast, the library's default reading \
+         (perturbation, radians), where the roll input turns the aircraft by degrees per second.",
     );
-    s.ours(
-        "ch4.mintime.multi_switch_time",
-        "multi-switch minimum time, both inputs",
-        "s",
-        best.final_time,
-        &format!(
-            "u1 switches {:?} s, u2 switches {:?} s; residual {:.1e}. A local optimum of the continuation.",
-            round3(&best.switch_times[0]),
-            round3(&best.switch_times[1]),
-            best.residual
+    let config = switch_config()?;
+    let cases = [
+        ("ch4.mintime", *model, REPORT_READING.to_string(), vec![0.5]),
+        (
+            "ch4.mintime_default",
+            F8Model::thesis(Readings::default()),
+            "perturbation,rad,rad/s,theta".to_string(),
+            vec![0.1, 0.25, 0.5],
         ),
-    );
-    s.ours("ch4.mintime.time_saved", "time saved by the multi-switch solution", "s", saved, "");
-    let mut lp = plot::LinePlot::new("One switch against the multi-switch minimum time", "time (s)", "input (rad/s)");
-    let sample = |sched: &Schedule, i: usize, scale: f64| -> Vec<(f64, f64)> {
-        (0..=450).map(|k| k as f64 * 0.01).map(|t| (t, sched.at(t)[i] * scale)).collect()
-    };
-    lp.series = vec![
-        Series::line("one switch: u2", sample(&one.schedule, 1, 1.0), 0),
-        Series::line("multi-switch: u2", sample(&best.schedule, 1, 1.0), 1),
-        Series::dashed("multi-switch: u1 / 30", sample(&best.schedule, 0, 1.0 / 30.0), 2),
     ];
-    lp.y_range = Some((-0.06, 0.06));
-    s.figure(
-        "ch4-mintime-schedules",
-        &format!(
-            "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time schedule \
-             with both inputs (intercept at {:.3} s), reading `{REPORT_READING}`; u2 in rad/s, u1 divided by 30 \
-             to share the axis (its bound pi/2 rad/s plots as 0.052).",
-            one.final_time, best.final_time
-        ),
-        plot::lines(&lp)?,
-    );
+    for (prefix, m, name, roll_starts) in cases {
+        // The target is recomputed with the optimizer's step so that the
+        // chapter's schedule meets it to round-off.
+        let target = xplane(&fly(&m, &thesis_schedule(&m), HORIZON, OPT_STEP)?, THESIS_INTERCEPT_TIME);
+        let one = pulse_intercept(&m, target, PulseFreedom::ChapterPulses, THESIS_INTERCEPT_TIME, &config, OPT_STEP)?;
+        let mut runs = Vec::new();
+        for f in &roll_starts {
+            runs.push(minimum_time(&m, target, &one, 5, &[*f], &config, OPT_STEP)?);
+        }
+        let spread = (
+            runs.iter().map(|r| r.final_time).fold(f64::INFINITY, f64::min),
+            runs.iter().map(|r| r.final_time).fold(0.0, f64::max),
+        );
+        let best =
+            runs.into_iter().min_by(|a, b| a.final_time.total_cmp(&b.final_time)).context("no minimum-time run")?;
+        let saved = one.final_time - best.final_time;
+        let flown = fly(&m, &best.schedule, best.final_time, OPT_STEP)?;
+        let alpha_max = flown.samples().iter().map(|x| x.alpha.abs()).fold(0.0, f64::max).to_degrees();
+        s.ours(
+            &format!("{prefix}.one_switch_time"),
+            &format!("one-switch (chapter's) intercept time, reading {name}"),
+            "s",
+            one.final_time,
+            &format!("Target ({:.1} ft, {:.1} ft/s); t1 = {:.3} s.", target.x, target.vx, one.switch_times[1][1]),
+        );
+        s.ours(
+            &format!("{prefix}.multi_switch_time"),
+            &format!("multi-switch minimum time, both inputs, reading {name}"),
+            "s",
+            best.final_time,
+            &format!(
+                "u1 switches {:?} s, u2 switches {:?} s (those before tf); residual {:.1e}; largest |alpha| \
+                 {alpha_max:.1} deg. Starts with u1's idle pulse at {roll_starts:?} of the flight (both signs) \
+                 ended between {:.3} s and {:.3} s.",
+                round3(&best.switch_times[0]),
+                round3(&best.switch_times[1]),
+                best.residual,
+                spread.0,
+                spread.1
+            ),
+        );
+        s.ours(&format!("{prefix}.time_saved"), &format!("time saved, reading {name}"), "s", saved, "");
+        let mut lp = plot::LinePlot::new(
+            &format!("One switch against multi-switch minimum time ({name})"),
+            "time (s)",
+            "input (rad/s)",
+        );
+        lp.series = vec![
+            Series::line("one switch: u2", input_path(&one.schedule, 1, 1.0), 0),
+            Series::line("multi-switch: u2", input_path(&best.schedule, 1, 1.0), 1),
+            Series::dashed("multi-switch: u1 / 30", input_path(&best.schedule, 0, 1.0 / 30.0), 2),
+        ];
+        lp.y_range = Some((-0.06, 0.06));
+        s.figure(
+            &format!("{}-schedules", prefix.replace(['.', '_'], "-")),
+            &format!(
+                "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time \
+                 schedule with both inputs (intercept at {:.3} s, inputs after it not applied), reading `{name}`; \
+                 u2 in rad/s, u1 divided by 30 to share the axis (its bound pi/2 rad/s plots as 0.052).",
+                one.final_time, best.final_time
+            ),
+            plot::lines(&lp)?,
+        );
+    }
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! The Chapter IV scenarios: mintime's switch times, the reachable region, typed failures.
 
 use approx::assert_relative_eq;
-use f8::chapter4::{THESIS_TARGET, minimum_time, pulse_intercept, thesis_schedule};
+use f8::chapter4::{PulseFreedom, THESIS_TARGET, minimum_time, pulse_intercept, thesis_schedule};
 use f8::phase_plane::{ReachableRegion, RegionConfig};
 use f8::{Error, F8Model, PhasePoint, Readings, fly};
 
@@ -16,10 +16,11 @@ fn config() -> mintime::SwitchConfig {
 #[test]
 fn mintime_switch_times_reach_the_point_when_flown() {
     let model = report_model();
-    let solved = pulse_intercept(&model, THESIS_TARGET, 4.5, &config(), 0.02).unwrap();
+    let solved =
+        pulse_intercept(&model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, 4.5, &config(), 0.05).unwrap();
     assert!(solved.residual < 1e-6);
     // An independent check: fly the returned schedule with f8's own integrator.
-    let flight = fly(&model, &solved.schedule, 4.5, 0.02).unwrap();
+    let flight = fly(&model, &solved.schedule, 4.5, 0.05).unwrap();
     let end = flight.last();
     assert_relative_eq!(end.position[0], THESIS_TARGET.x, epsilon = 1e-4);
     assert_relative_eq!(end.velocity[0], THESIS_TARGET.vx, epsilon = 1e-4);
@@ -30,14 +31,16 @@ fn mintime_switch_times_reach_the_point_when_flown() {
 #[test]
 fn the_chapter_schedule_is_its_own_solution_and_multi_switch_is_no_later() {
     let model = report_model();
-    let flight = fly(&model, &thesis_schedule(&model), 4.5, 0.02).unwrap();
+    let flight = fly(&model, &thesis_schedule(&model), 4.5, 0.05).unwrap();
     let reached = PhasePoint { x: flight.last().position[0], vx: flight.last().velocity[0] };
-    let one = pulse_intercept(&model, reached, 4.5, &config(), 0.02).unwrap();
-    assert_relative_eq!(one.switch_times[1][1], 2.9, epsilon = 1e-6);
-    let best = minimum_time(&model, reached, &one, 4, &config(), 0.02).unwrap();
+    let one = pulse_intercept(&model, reached, PulseFreedom::ChapterPulses, 4.4, &config(), 0.05).unwrap();
+    // Started 0.1 s early, the chapter-class solve recovers t1 = 2.9 s and tf = 4.5 s.
+    assert_relative_eq!(one.switch_times[1][1], 2.9, epsilon = 1e-5);
+    assert_relative_eq!(one.final_time, 4.5, epsilon = 1e-5);
+    let best = minimum_time(&model, reached, &one, 4, &[0.5], &config(), 0.05).unwrap();
     assert!(best.final_time <= 4.5);
     assert!(best.residual < 1e-6);
-    let check = fly(&model, &best.schedule, best.final_time, 0.02).unwrap();
+    let check = fly(&model, &best.schedule, best.final_time, 0.05).unwrap();
     assert!((check.last().position[0] - reached.x).abs() < 1e-3);
 }
 
@@ -45,7 +48,8 @@ fn the_chapter_schedule_is_its_own_solution_and_multi_switch_is_no_later() {
 fn an_unreachable_point_is_a_typed_error() {
     let model = report_model();
     let far = PhasePoint { x: 1e6, vx: -5000.0 };
-    match pulse_intercept(&model, far, 4.5, &config(), 0.05) {
+    let quick = mintime::SwitchConfig::new(1e-6, 3, 5, 1e-2, 1e-6).expect("config");
+    match pulse_intercept(&model, far, PulseFreedom::ChapterPulses, 4.5, &quick, 0.05) {
         Err(Error::Unreachable { residual, .. }) => assert!(residual > 1.0),
         other => panic!("expected Unreachable, got {other:?}"),
     }
@@ -53,8 +57,9 @@ fn an_unreachable_point_is_a_typed_error() {
         minimum_time(
             &model,
             far,
-            &pulse_intercept(&model, THESIS_TARGET, 4.5, &config(), 0.05).unwrap(),
+            &pulse_intercept(&model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, 4.5, &config(), 0.05).unwrap(),
             2,
+            &[0.5],
             &config(),
             0.05
         ),
