@@ -1,0 +1,84 @@
+//! The worked example of Chapter III: x1' = x2 + w1, x2' = -2 x1 - 3 x2 + u + w2,
+//! x(0) = (1, 1), r = 0.1, U = V = 1, t in [0, 3], rho0 = 3.
+
+use nalgebra::{DMatrix, Matrix1, Matrix2, Vector2};
+
+use crate::{
+    ControlSchedule, McConfig, Metric, Noise, Propagator, Regulator, RegulatorSpec, Result, RiccatiMethod, Scheme,
+    Tally, Target, simulate, solve_riccati,
+};
+
+/// The thesis's step, 0.1 s.
+pub const THESIS_STEP: f64 = 0.1;
+/// The thesis's sample count per K.
+pub const THESIS_SAMPLES: u64 = 100;
+/// The thesis's radius r = 0.1.
+pub const RADIUS: f64 = 0.1;
+/// The thesis's rho0 = 3.
+pub const RHO0: f64 = 3.0;
+/// The six K of our grid (the thesis does not list its six): half-decades
+/// 60 x 10^(j/2), j = -4..=1, anchored at the thesis's K* = 60.
+pub const K_GRID: [f64; 6] = [0.6, 1.897_366_596_101_028, 6.0, 18.973_665_961_010_276, 60.0, 189.736_659_610_102_77];
+
+/// The example with step `dt` and the noise of Eq. 3.3 (W = I).
+///
+/// # Errors
+/// [`crate::Error::Lti`] if `dt` does not divide 3 s.
+pub fn regulator(dt: f64) -> Result<Regulator<2, 1>> {
+    regulator_with_noise(dt, Noise::Eq33)
+}
+
+/// The example with another noise intensity.
+///
+/// # Errors
+/// As [`Regulator::new`].
+pub fn regulator_with_noise(dt: f64, noise: Noise<2>) -> Result<Regulator<2, 1>> {
+    Regulator::new(RegulatorSpec {
+        a: Matrix2::new(0.0, 1.0, -2.0, -3.0),
+        b: Vector2::new(0.0, 1.0),
+        a_tilde_inv: DMatrix::identity(2, 2),
+        control_weight: Matrix1::new(1.0),
+        noise,
+        x0: Vector2::new(1.0, 1.0),
+        t0: 0.0,
+        tf: 3.0,
+        dt,
+    })
+}
+
+/// The worked example's target: sqrt(x1^2 + x2^2) / 0.1 <= 3.
+///
+/// # Errors
+/// Never for these constants; the `Result` is [`Target::new`]'s.
+pub fn target() -> Result<Target> {
+    Target::new(RADIUS, RHO0, Metric::Distance)
+}
+
+/// The closed loop of u_K with the thesis's Riccati integration on the regulator's grid.
+///
+/// # Errors
+/// Riccati and discretization errors.
+pub fn propagator(reg: &Regulator<2, 1>, k: f64, scheme: Scheme) -> Result<Propagator<2>> {
+    propagator_with(reg, k, RiccatiMethod::Thesis, scheme)
+}
+
+/// The closed loop of u_K with a chosen Riccati integration.
+///
+/// # Errors
+/// Riccati and discretization errors.
+pub fn propagator_with(reg: &Regulator<2, 1>, k: f64, riccati: RiccatiMethod, scheme: Scheme) -> Result<Propagator<2>> {
+    let sol = solve_riccati(reg, k, riccati)?;
+    Propagator::new(reg, &ControlSchedule::riccati(reg, &sol), scheme)
+}
+
+/// The benchmark workload of `cargo xtask bench`: the Chapter III closed loop at
+/// K = 60 (thesis scheme, 0.1 s, 30 steps) for `samples` samples on the current
+/// rayon pool. Returns the tally (hits, sample-steps).
+///
+/// # Errors
+/// [`crate::Error::InvalidCount`] for zero samples.
+pub fn benchmark_run(samples: u64, seed: u64) -> Result<Tally> {
+    let reg = regulator(THESIS_STEP)?;
+    let law = propagator(&reg, 60.0, Scheme::Rk4NoiseHeld(crate::GainReading::Held))?;
+    simulate(&[law], &McConfig::new(samples, seed, target()?)?)
+}

@@ -1,0 +1,120 @@
+//! The error type of the `stochreg` crate.
+
+/// Everything that can go wrong in `stochreg`: bad parameters caught at
+/// construction and numerical failures caught while computing.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// An error of the underlying `lti` crate (non-finite matrices, bad grids, ...).
+    #[error(transparent)]
+    Lti(#[from] lti::Error),
+    /// The weight K of Eq. 3.5 must be positive and finite.
+    #[error("weight K = {k} must be positive and finite")]
+    WeightNotPositive {
+        /// The offending K.
+        k: f64,
+    },
+    /// A matrix that must be symmetric positive definite is not.
+    #[error("{what} is not symmetric positive definite: {reason} (value {value})")]
+    NotPositiveDefinite {
+        /// Which matrix (`"U"`, `"a-tilde^-1"`, ...).
+        what: &'static str,
+        /// What failed (asymmetry, a non-positive pivot).
+        reason: &'static str,
+        /// The offending entry or pivot.
+        value: f64,
+    },
+    /// A scalar parameter outside its admissible range.
+    #[error("parameter {what} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Parameter name.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What the parameter must satisfy.
+        reason: &'static str,
+    },
+    /// A count (samples, bins, iterations, substeps) outside its admissible range.
+    #[error("{what} = {value} is invalid: {reason}")]
+    InvalidCount {
+        /// What was counted.
+        what: &'static str,
+        /// The offending count.
+        value: u64,
+        /// What the count must satisfy.
+        reason: &'static str,
+    },
+    /// Dimensions that must agree do not.
+    #[error("{what}: expected dimension {expected}, found {found}")]
+    DimensionMismatch {
+        /// What was being sized.
+        what: &'static str,
+        /// The dimension required.
+        expected: usize,
+        /// The dimension given.
+        found: usize,
+    },
+    /// The backward Riccati solution grew without bound (finite escape time,
+    /// or an integration step too coarse for the stiffness 1/K brings).
+    #[error("Riccati solution escaped at t = {time} (||R|| = {norm}) before reaching t0 = {t0}")]
+    RiccatiEscape {
+        /// The time at which R became non-finite or exceeded the escape bound.
+        time: f64,
+        /// Its max-norm there (may be infinite or NaN).
+        norm: f64,
+        /// The start time the integration was heading for.
+        t0: f64,
+    },
+    /// An iterative method used its whole iteration budget without meeting its tolerance.
+    #[error("{method} did not converge in {iterations} iterations (last change {change}, tolerance {tolerance})")]
+    NotConverged {
+        /// Which method.
+        method: &'static str,
+        /// Iterations used.
+        iterations: usize,
+        /// The last change or residual measured.
+        change: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+    },
+    /// A linear system inside an algorithm was singular.
+    #[error("singular linear system in {what}")]
+    Singular {
+        /// Where it happened.
+        what: &'static str,
+    },
+    /// A closed loop, or the initial gain of an iteration, is not stable where it must be.
+    #[error("{what} is not stable: largest real part of an eigenvalue {max_real_part}")]
+    NotStable {
+        /// Which matrix.
+        what: &'static str,
+        /// Its spectral abscissa.
+        max_real_part: f64,
+    },
+    /// The schedule of a Monte Carlo run does not match its grid.
+    #[error("schedule has {found} steps but the grid has {expected}")]
+    ScheduleLength {
+        /// Steps in the grid.
+        expected: usize,
+        /// Entries in the schedule.
+        found: usize,
+    },
+    /// A state became non-finite while simulating.
+    #[error("simulation diverged at step {step}: state component {component} = {value}")]
+    Diverged {
+        /// The step (1-based) whose result was not finite.
+        step: usize,
+        /// The first non-finite component.
+        component: usize,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// `Result` with this crate's [`Error`] as the default error.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Returns `value` if finite, else [`Error::InvalidParameter`] naming it.
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() { Ok(value) } else { Err(Error::InvalidParameter { what, value, reason: "must be finite" }) }
+}

@@ -1,0 +1,375 @@
+//! The seeded, parallel, deterministic Monte Carlo engine: one ChaCha8 stream per
+//! sample, common random numbers across control laws, fixed chunks combined in order.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use crate::normal::FastNormal;
+use crate::{Error, Propagator, Result, Target};
+
+/// Samples per chunk: the unit of parallel work and of the ordered reduction.
+/// Results depend on it (through floating-point summation order) but never on
+/// the number of threads.
+pub const CHUNK_SAMPLES: u64 = 1024;
+
+/// Chunks handed to the thread pool at once; the partial tallies of a wave are
+/// combined in chunk order before the next wave starts, so memory stays
+/// O(wave), independent of the number of samples.
+const WAVE_CHUNKS: usize = 64;
+
+/// Largest sample count for which the sigma values themselves may be kept.
+pub const MAX_KEPT_SIGMAS: u64 = 10_000_000;
+
+/// A fixed-bin histogram of sigma over [0, max), with one overflow bin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HistogramSpec {
+    max: f64,
+    bins: usize,
+}
+
+impl HistogramSpec {
+    /// `bins` equal bins over [0, `max`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a non-positive or non-finite max,
+    /// [`Error::InvalidCount`] for zero bins or more than 2^20.
+    pub fn new(max: f64, bins: usize) -> Result<Self> {
+        if !(max.is_finite() && max > 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "histogram max",
+                value: max,
+                reason: "must be > 0 and finite",
+            });
+        }
+        if bins == 0 || bins > 1 << 20 {
+            return Err(Error::InvalidCount {
+                what: "histogram bins",
+                value: bins as u64,
+                reason: "must be in 1..=2^20",
+            });
+        }
+        Ok(Self { max, bins })
+    }
+    /// Upper edge of the range.
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+    /// Number of bins (without the overflow bin).
+    pub fn bins(&self) -> usize {
+        self.bins
+    }
+    fn index(&self, sigma: f64) -> usize {
+        let i = (sigma / self.max * self.bins as f64).floor();
+        if i >= 0.0 && i < self.bins as f64 { i as usize } else { self.bins }
+    }
+}
+
+/// What a Monte Carlo run records, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct McConfig {
+    samples: u64,
+    seed: u64,
+    target: Target,
+    bridge: bool,
+    histogram: Option<HistogramSpec>,
+    keep_sigmas: bool,
+}
+
+impl McConfig {
+    /// `samples` sample paths from `seed`, counting entries into `target` on the grid.
+    ///
+    /// # Errors
+    /// [`Error::InvalidCount`] for zero samples.
+    pub fn new(samples: u64, seed: u64, target: Target) -> Result<Self> {
+        if samples == 0 {
+            return Err(Error::InvalidCount { what: "samples N", value: 0, reason: "must be >= 1" });
+        }
+        Ok(Self { samples, seed, target, bridge: false, histogram: None, keep_sigmas: false })
+    }
+    /// Also estimate the continuous-time probability with the Brownian-bridge
+    /// crossing correction between grid points.
+    pub fn with_bridge(self, bridge: bool) -> Self {
+        Self { bridge, ..self }
+    }
+    /// Also record a histogram of sigma (memory independent of N).
+    pub fn with_histogram(self, histogram: HistogramSpec) -> Self {
+        Self { histogram: Some(histogram), ..self }
+    }
+    /// Keep every sigma_i (memory O(N): for thesis-sized N only).
+    ///
+    /// # Errors
+    /// [`Error::InvalidCount`] if N exceeds [`MAX_KEPT_SIGMAS`].
+    pub fn keeping_sigmas(self) -> Result<Self> {
+        if self.samples > MAX_KEPT_SIGMAS {
+            return Err(Error::InvalidCount {
+                what: "samples N with kept sigmas",
+                value: self.samples,
+                reason: "must be <= MAX_KEPT_SIGMAS; use a histogram",
+            });
+        }
+        Ok(Self { keep_sigmas: true, ..self })
+    }
+    /// Sample count N.
+    pub fn samples(&self) -> u64 {
+        self.samples
+    }
+    /// Seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// Target set.
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+}
+
+/// What one control law accumulated over all samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopTally {
+    /// Samples whose grid minimum sigma_i (Eq. 3.9) is <= rho0.
+    pub hits: u64,
+    /// Sum over samples of the bridge-corrected entry probability (1 for a grid hit).
+    pub bridge_sum: f64,
+    /// Sum of its squares.
+    pub bridge_sumsq: f64,
+    /// Histogram counts of sigma_i (last entry: overflow), if asked for.
+    pub histogram: Vec<u64>,
+    /// Every sigma_i in sample order, if asked for.
+    pub sigmas: Vec<f64>,
+}
+
+/// The result of a Monte Carlo run over several control laws on common random numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tally {
+    /// Samples N.
+    pub samples: u64,
+    /// Steps per sample.
+    pub steps: usize,
+    /// One entry per control law, in the order given.
+    pub loops: Vec<LoopTally>,
+    /// both_hits[a * L + b]: samples that hit on the grid under both laws a and b.
+    pub both_hits: Vec<u64>,
+    /// bridge_cross[a * L + b]: sum of products of the bridge values of a and b.
+    pub bridge_cross: Vec<f64>,
+    /// The histogram layout, if any.
+    pub histogram: Option<HistogramSpec>,
+}
+
+impl Tally {
+    fn empty(loops: usize, steps: usize, histogram: Option<HistogramSpec>) -> Self {
+        let bins = histogram.map_or(0, |h| h.bins + 1);
+        Self {
+            samples: 0,
+            steps,
+            loops: (0..loops)
+                .map(|_| LoopTally {
+                    hits: 0,
+                    bridge_sum: 0.0,
+                    bridge_sumsq: 0.0,
+                    histogram: vec![0; bins],
+                    sigmas: Vec::new(),
+                })
+                .collect(),
+            both_hits: vec![0; loops * loops],
+            bridge_cross: vec![0.0; loops * loops],
+            histogram,
+        }
+    }
+
+    fn absorb(&mut self, other: Self) {
+        self.samples += other.samples;
+        for (mine, theirs) in self.loops.iter_mut().zip(other.loops) {
+            mine.hits += theirs.hits;
+            mine.bridge_sum += theirs.bridge_sum;
+            mine.bridge_sumsq += theirs.bridge_sumsq;
+            for (m, t) in mine.histogram.iter_mut().zip(&theirs.histogram) {
+                *m += t;
+            }
+            mine.sigmas.extend(theirs.sigmas);
+        }
+        for (m, t) in self.both_hits.iter_mut().zip(&other.both_hits) {
+            *m += t;
+        }
+        for (m, t) in self.bridge_cross.iter_mut().zip(&other.bridge_cross) {
+            *m += t;
+        }
+    }
+
+    /// Sample-steps simulated per control law.
+    pub fn sample_steps(&self) -> u64 {
+        self.samples * self.steps as u64
+    }
+}
+
+#[inline(always)]
+fn quad<const N: usize>(m: &[[f64; N]; N], x: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let mut row = 0.0;
+        for j in 0..N {
+            row += m[i][j] * x[j];
+        }
+        s += x[i] * row;
+    }
+    s
+}
+
+struct RunParams {
+    threshold: f64,
+    root_threshold: f64,
+    bridge: bool,
+}
+
+/// One path of one law driven by the normals `z` (N per step, zero beyond the
+/// noise rank): returns the grid minimum of x^T G x and, with the bridge, the
+/// probability of no crossing between grid points.
+#[inline(always)]
+fn path<const N: usize, const BRIDGE: bool>(law: &Propagator<N>, z: &[f64], params: &RunParams) -> (f64, f64) {
+    let mut x = law.x0;
+    let mut q_min = quad(&law.weight, &x);
+    let mut root_prev = q_min.max(0.0).sqrt();
+    let mut survival = 1.0f64;
+    let steps = law.f.iter().zip(&law.c).zip(&law.l).zip(z.chunks_exact(N));
+    for (((f, c), l), zk) in steps {
+        let mut next = *c;
+        for i in 0..N {
+            let mut v = next[i];
+            for j in 0..N {
+                v += f[i][j] * x[j] + l[i][j] * zk[j];
+            }
+            next[i] = v;
+        }
+        let q = quad(&law.weight, &next);
+        if BRIDGE {
+            let root = q.max(0.0).sqrt();
+            if q_min > params.threshold && q > params.threshold {
+                let product = (root_prev - params.root_threshold) * (root - params.root_threshold);
+                // Both ends outside: the chance a diffusion crossed the level set in
+                // between, from the half-space approximation of its normal component.
+                if 2.0 * product / (law.bridge_bound * law.dt) < 40.0 {
+                    let normal_var = 0.5 * (quad(&law.gqg, &x) / (root_prev * root_prev) + quad(&law.gqg, &next) / q);
+                    if normal_var > 0.0 {
+                        survival *= 1.0 - (-2.0 * product / (normal_var * law.dt)).exp();
+                    }
+                }
+            }
+            root_prev = root;
+        }
+        q_min = q_min.min(q);
+        x = next;
+    }
+    (q_min, survival)
+}
+
+/// Simulates samples `range` of every law and returns their tally.
+fn run_chunk<const N: usize>(
+    laws: &[Propagator<N>],
+    config: &McConfig,
+    params: &RunParams,
+    range: std::ops::Range<u64>,
+) -> Tally {
+    let steps = laws[0].steps();
+    let mut tally = Tally::empty(laws.len(), steps, config.histogram);
+    let noise_dims = laws.iter().map(|p| p.noise_dims).max().unwrap_or(0);
+    let base = ChaCha8Rng::seed_from_u64(config.seed);
+    let mut z = vec![0.0f64; steps * N];
+    let mut values: Vec<f64> = vec![0.0; laws.len()];
+    let mut hit: Vec<bool> = vec![false; laws.len()];
+    let normal = FastNormal::new();
+    for sample in range {
+        let mut rng = base.clone();
+        rng.set_stream(sample);
+        for zk in z.chunks_exact_mut(N) {
+            for zi in zk.iter_mut().take(noise_dims) {
+                *zi = normal.sample(&mut rng);
+            }
+        }
+        for (idx, (law, law_tally)) in laws.iter().zip(tally.loops.iter_mut()).enumerate() {
+            let (q_min, survival) =
+                if params.bridge { path::<N, true>(law, &z, params) } else { path::<N, false>(law, &z, params) };
+            let is_hit = q_min <= params.threshold;
+            hit[idx] = is_hit;
+            law_tally.hits += u64::from(is_hit);
+            let value = if is_hit { 1.0 } else { 1.0 - survival };
+            values[idx] = value;
+            law_tally.bridge_sum += value;
+            law_tally.bridge_sumsq += value * value;
+            if config.histogram.is_some() || config.keep_sigmas {
+                let sigma = config.target.sigma(q_min);
+                if let Some(h) = &config.histogram {
+                    law_tally.histogram[h.index(sigma)] += 1;
+                }
+                if config.keep_sigmas {
+                    law_tally.sigmas.push(sigma);
+                }
+            }
+        }
+        let count = laws.len();
+        if count > 1 {
+            for a in 0..count {
+                for b in 0..count {
+                    tally.both_hits[a * count + b] += u64::from(hit[a] && hit[b]);
+                    tally.bridge_cross[a * count + b] += values[a] * values[b];
+                }
+            }
+        } else {
+            tally.both_hits[0] += u64::from(hit[0]);
+            tally.bridge_cross[0] += values[0] * values[0];
+        }
+        tally.samples += 1;
+    }
+    tally
+}
+
+/// Runs `config.samples()` sample paths of every law in `laws` on common random
+/// numbers (sample i draws its normals from ChaCha8 stream i of the seed, the
+/// same for every law), in parallel over fixed chunks of [`CHUNK_SAMPLES`]
+/// samples combined in chunk order: bit-identical for any number of threads,
+/// memory independent of N (unless sigmas are kept).
+///
+/// # Errors
+/// [`Error::InvalidCount`] for an empty list of laws, [`Error::ScheduleLength`]
+/// if the laws have different step counts.
+///
+/// # Example
+/// ```
+/// use stochreg::{chapter3, McConfig, Propagator, Scheme, GainReading};
+/// let reg = chapter3::regulator(0.1)?;
+/// let law = chapter3::propagator(&reg, 60.0, Scheme::Rk4NoiseHeld(GainReading::Held))?;
+/// let config = McConfig::new(2000, 7, chapter3::target()?)?;
+/// let tally = stochreg::simulate(&[law], &config)?;
+/// let p = tally.loops[0].hits as f64 / 2000.0;
+/// assert!((0.5..0.75).contains(&p));
+/// # Ok::<(), stochreg::Error>(())
+/// ```
+pub fn simulate<const N: usize>(laws: &[Propagator<N>], config: &McConfig) -> Result<Tally> {
+    let Some(first) = laws.first() else {
+        return Err(Error::InvalidCount { what: "control laws", value: 0, reason: "must be >= 1" });
+    };
+    let steps = first.steps();
+    if let Some(bad) = laws.iter().find(|p| p.steps() != steps) {
+        return Err(Error::ScheduleLength { expected: steps, found: bad.steps() });
+    }
+    let threshold = config.target.quadratic_threshold(config.target.rho0());
+    let params = RunParams { threshold, root_threshold: threshold.sqrt(), bridge: config.bridge };
+    let chunks = config.samples.div_ceil(CHUNK_SAMPLES);
+    let mut total = Tally::empty(laws.len(), steps, config.histogram);
+    let mut start = 0u64;
+    while start < chunks {
+        let end = (start + WAVE_CHUNKS as u64).min(chunks);
+        let parts: Vec<Tally> = (start..end)
+            .into_par_iter()
+            .map(|chunk| {
+                let lo = chunk * CHUNK_SAMPLES;
+                let hi = (lo + CHUNK_SAMPLES).min(config.samples);
+                run_chunk(laws, config, &params, lo..hi)
+            })
+            .collect();
+        for part in parts {
+            total.absorb(part);
+        }
+        start = end;
+    }
+    Ok(total)
+}

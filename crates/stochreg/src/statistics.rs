@@ -1,0 +1,183 @@
+//! The statistics of Eq. 3.9-3.10: sorted sigma values X(j), the empirical curve
+//! (N - j + 1)/N against X(j), its least-squares parabola and its linear interpolation.
+
+use faer::Mat;
+use faer::prelude::*;
+
+use crate::montecarlo::HistogramSpec;
+use crate::{Error, Result};
+
+/// The empirical distribution of sigma_i built from kept samples (thesis-sized N).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmpiricalCurve {
+    /// X(j), j = 1..N, sorted in decreasing order as the thesis does.
+    sorted: Vec<f64>,
+}
+
+/// A least-squares parabola P(rho) = c0 + c1 rho + c2 rho^2 (Eq. 3.10's fitted curve).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parabola {
+    /// Coefficients c0, c1, c2.
+    pub coefficients: [f64; 3],
+}
+
+impl Parabola {
+    /// The fitted value at `rho` (not clamped to [0, 1]).
+    pub fn value(&self, rho: f64) -> f64 {
+        let [c0, c1, c2] = self.coefficients;
+        c0 + rho * (c1 + rho * c2)
+    }
+}
+
+impl EmpiricalCurve {
+    /// Sorts the sigma values in decreasing order.
+    ///
+    /// # Errors
+    /// [`Error::InvalidCount`] for no values, [`Error::InvalidParameter`] for a non-finite one.
+    pub fn new(sigmas: &[f64]) -> Result<Self> {
+        if sigmas.is_empty() {
+            return Err(Error::InvalidCount { what: "samples N", value: 0, reason: "must be >= 1" });
+        }
+        if let Some(bad) = sigmas.iter().find(|s| !s.is_finite()) {
+            return Err(Error::InvalidParameter { what: "sigma", value: *bad, reason: "must be finite" });
+        }
+        let mut sorted = sigmas.to_vec();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        Ok(Self { sorted })
+    }
+
+    /// X(j) for j = 1..=N (decreasing).
+    pub fn sorted(&self) -> &[f64] {
+        &self.sorted
+    }
+
+    /// The thesis's points (X(j), (N - j + 1)/N), j = 1..=N.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        let n = self.sorted.len() as f64;
+        self.sorted.iter().enumerate().map(|(i, &x)| (x, (n - i as f64) / n)).collect()
+    }
+
+    /// The empirical P{sigma <= rho}: the fraction of samples with sigma_i <= rho.
+    pub fn fraction_at_most(&self, rho: f64) -> f64 {
+        let below = self.sorted.partition_point(|&x| x > rho);
+        (self.sorted.len() - below) as f64 / self.sorted.len() as f64
+    }
+
+    /// The worked example's linear interpolation of the points at `rho`:
+    /// between the two X(j) bracketing rho the value (N - j + 1)/N is
+    /// interpolated linearly; 1 at or above X(1), and below X(N) linearly
+    /// down to 0 at sigma = 0 (the curve's natural origin, as sigma >= 0).
+    pub fn interpolate(&self, rho: f64) -> f64 {
+        let pts = self.points();
+        let (x_first, _) = pts[0];
+        let (x_last, y_last) = pts[pts.len() - 1];
+        if rho >= x_first {
+            return 1.0;
+        }
+        if rho <= x_last {
+            return if x_last > 0.0 { (y_last * rho / x_last).max(0.0) } else { y_last };
+        }
+        // pts is decreasing in x: find consecutive (x_j >= rho > x_{j+1}).
+        let idx = pts.partition_point(|&(x, _)| x >= rho);
+        let (x1, y1) = pts[idx - 1];
+        let (x2, y2) = pts[idx];
+        if x1 == x2 { y1 } else { y2 + (y1 - y2) * (rho - x2) / (x1 - x2) }
+    }
+
+    /// The least-squares parabola through all N points, solved by QR with `faer`.
+    ///
+    /// # Errors
+    /// [`Error::Singular`] when fewer than three distinct sigma values exist.
+    pub fn parabola(&self) -> Result<Parabola> {
+        fit_parabola(&self.points(), None)
+    }
+}
+
+/// Least-squares parabola through points with optional weights.
+///
+/// # Errors
+/// [`Error::Singular`] if fewer than three distinct abscissae are given.
+pub fn fit_parabola(points: &[(f64, f64)], weights: Option<&[f64]>) -> Result<Parabola> {
+    let mut distinct: Vec<f64> = points.iter().map(|p| p.0).collect();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    if distinct.len() < 3 {
+        return Err(Error::Singular { what: "least-squares parabola (fewer than 3 distinct sigma values)" });
+    }
+    // Centre and scale the abscissa for conditioning, then map back.
+    let mean = points.iter().map(|p| p.0).sum::<f64>() / points.len() as f64;
+    let spread = points.iter().map(|p| (p.0 - mean).abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let w = |i: usize| weights.map_or(1.0, |w| w[i].sqrt());
+    let design = Mat::from_fn(points.len(), 3, |r, c| {
+        let s = (points[r].0 - mean) / spread;
+        w(r) * s.powi(c as i32)
+    });
+    let rhs = Mat::from_fn(points.len(), 1, |r, _| w(r) * points[r].1);
+    let sol = design.qr().solve_lstsq(&rhs);
+    let (b0, b1, b2) = (sol[(0, 0)], sol[(1, 0)], sol[(2, 0)]);
+    // p(s) = b0 + b1 s + b2 s^2 with s = (rho - mean)/spread.
+    let c2 = b2 / (spread * spread);
+    let c1 = b1 / spread - 2.0 * b2 * mean / (spread * spread);
+    let c0 = b0 - b1 * mean / spread + b2 * mean * mean / (spread * spread);
+    if ![c0, c1, c2].iter().all(|c| c.is_finite()) {
+        return Err(Error::Singular { what: "least-squares parabola" });
+    }
+    Ok(Parabola { coefficients: [c0, c1, c2] })
+}
+
+/// The empirical P{sigma <= rho} at the histogram's bin edges, from its counts:
+/// (edge, fraction) pairs for edges max/bins, 2 max/bins, ..., max.
+pub fn histogram_curve(spec: &HistogramSpec, counts: &[u64]) -> Vec<(f64, f64)> {
+    let total: u64 = counts.iter().sum();
+    let mut running = 0u64;
+    let width = spec.max() / spec.bins() as f64;
+    counts
+        .iter()
+        .take(spec.bins())
+        .enumerate()
+        .map(|(i, c)| {
+            running += c;
+            ((i + 1) as f64 * width, running as f64 / total.max(1) as f64)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_follow_the_thesis_convention() {
+        let curve = EmpiricalCurve::new(&[2.0, 5.0, 1.0, 4.0]).unwrap();
+        assert_eq!(curve.sorted(), &[5.0, 4.0, 2.0, 1.0]);
+        assert_eq!(curve.points(), vec![(5.0, 1.0), (4.0, 0.75), (2.0, 0.5), (1.0, 0.25)]);
+        assert_eq!(curve.fraction_at_most(2.0), 0.5);
+        assert_eq!(curve.fraction_at_most(0.5), 0.0);
+        assert!((curve.interpolate(3.0) - 0.625).abs() < 1e-15);
+        assert_eq!(curve.interpolate(6.0), 1.0);
+        assert!((curve.interpolate(0.5) - 0.125).abs() < 1e-15);
+    }
+
+    #[test]
+    fn parabola_recovers_exact_quadratic() {
+        let pts: Vec<(f64, f64)> = (0..20).map(|i| i as f64 * 0.3).map(|x| (x, 0.1 - 0.2 * x + 0.05 * x * x)).collect();
+        let p = fit_parabola(&pts, None).unwrap();
+        for (got, want) in p.coefficients.iter().zip([0.1, -0.2, 0.05]) {
+            assert!((got - want).abs() < 1e-12, "{p:?}");
+        }
+        assert!(fit_parabola(&[(1.0, 1.0), (1.0, 2.0), (2.0, 3.0)], None).is_err());
+    }
+
+    #[test]
+    fn parabola_matches_normal_equations() {
+        // Independent oracle: solve the 3x3 normal equations with nalgebra.
+        let pts: Vec<(f64, f64)> = (0..15).map(|i| (i as f64 * 0.7, ((i * 7919) % 13) as f64 / 13.0)).collect();
+        let p = fit_parabola(&pts, None).unwrap();
+        let a = nalgebra::DMatrix::from_fn(pts.len(), 3, |r, c| pts[r].0.powi(c as i32));
+        let y = nalgebra::DVector::from_fn(pts.len(), |r, _| pts[r].1);
+        let c = (a.transpose() * &a).lu().solve(&(a.transpose() * y)).unwrap();
+        for i in 0..3 {
+            assert!((p.coefficients[i] - c[i]).abs() < 1e-9);
+        }
+    }
+}
