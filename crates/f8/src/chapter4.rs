@@ -48,8 +48,15 @@ pub struct Solved {
     pub start_final_time: f64,
 }
 
-/// Converts an optimizer schedule into this crate's piecewise-constant schedule.
-fn to_schedule(problem: &SwitchingProblem<EARTH_STATES, 2, 2>, s: &mintime::Schedule<2>) -> Result<Solved> {
+/// Converts an optimizer schedule of an earth-augmented problem into this
+/// crate's piecewise-constant schedule, with its switch times and residual.
+///
+/// # Errors
+/// The errors of `SwitchingProblem::residual` and [`Schedule::new`].
+pub fn solved<const P: usize>(
+    problem: &SwitchingProblem<EARTH_STATES, 2, P>,
+    s: &mintime::Schedule<2>,
+) -> Result<Solved> {
     let tf = s.final_time();
     let mut times: Vec<f64> = vec![0.0, tf];
     let mut switch_times: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
@@ -132,7 +139,7 @@ pub fn pulse_intercept(
         [vec![], vec![THESIS_PULSE, THESIS_SWITCH_TIME - THESIS_PULSE, THESIS_PULSE]],
         final_time,
     );
-    let solved = match freedom {
+    let found = match freedom {
         PulseFreedom::ChapterPulses => {
             problem.solve_feasible(&start, config).map_err(|e| unreachable_error(target, final_time, e))?.0
         }
@@ -145,7 +152,7 @@ pub fn pulse_intercept(
             problem.minimize_time(&start, &fixed).map_err(|e| unreachable_error(target, final_time, e))?.schedule
         }
     };
-    to_schedule(&problem, &solved)
+    solved(&problem, &found)
 }
 
 /// Levels for a channel that may pulse either way: 0, +b, 0, -b, 0, +b, ...
@@ -215,7 +222,7 @@ pub fn minimum_time(
             let initial = mintime::Schedule::new([u1, u2.clone()], tf);
             match problem.minimize_time(&initial, config) {
                 Ok(solution) => {
-                    let mut out = to_schedule(&problem, &solution.schedule)?;
+                    let mut out = solved(&problem, &solution.schedule)?;
                     out.residual = solution.residual;
                     out.start_final_time = solution.start_final_time;
                     if best.as_ref().is_none_or(|b| out.final_time < b.final_time) {

@@ -95,6 +95,32 @@ pub fn xplane_output() -> SMatrix<f64, 2, EARTH_STATES> {
     c
 }
 
+/// The output matrix that picks the earth position (x, y, altitude).
+pub fn position_output() -> SMatrix<f64, 3, EARTH_STATES> {
+    let mut c = SMatrix::<f64, 3, EARTH_STATES>::zeros();
+    c[(0, EARTH_X)] = 1.0;
+    c[(1, EARTH_Y)] = 1.0;
+    c[(2, ALTITUDE)] = 1.0;
+    c
+}
+
+/// A switching-time problem from the chapter's start with any output
+/// `C z(tf)` and target (a point or a moving target such as an aircraft's
+/// position), for three-dimensional engagements.
+///
+/// # Errors
+/// The errors of [`earth_dynamics`] and of `SwitchingProblem::new`.
+pub fn earth_problem<const P: usize>(
+    model: &F8Model,
+    output: SMatrix<f64, P, EARTH_STATES>,
+    target: TerminalTarget<P>,
+    channels: [InputChannel; 2],
+    max_step: f64,
+) -> Result<SwitchingProblem<EARTH_STATES, 2, P>> {
+    let z0 = earth_state(model, &model.initial_state());
+    Ok(SwitchingProblem::new(earth_dynamics(model, max_step)?, 0.0, z0, channels, output, target)?)
+}
+
 /// A switching-time problem: from the chapter's start, reach the x-plane
 /// point `target` with the given input channels (u1, u2).
 ///
@@ -106,16 +132,8 @@ pub fn xplane_problem(
     channels: [InputChannel; 2],
     max_step: f64,
 ) -> Result<SwitchingProblem<EARTH_STATES, 2, 2>> {
-    let z0 = earth_state(model, &model.initial_state());
     let point = SVector::<f64, 2>::new(target.x, target.vx);
-    Ok(SwitchingProblem::new(
-        earth_dynamics(model, max_step)?,
-        0.0,
-        z0,
-        channels,
-        xplane_output(),
-        TerminalTarget::Point(point),
-    )?)
+    earth_problem(model, xplane_output(), TerminalTarget::Point(point), channels, max_step)
 }
 
 #[cfg(test)]

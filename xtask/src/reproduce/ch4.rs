@@ -51,6 +51,8 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     bar.inc(1);
     minimum_time_section(&mut s, &model)?;
     bar.inc(1);
+    engagement_3d(&mut s)?;
+    bar.inc(1);
     bar.finish_and_clear();
     Ok(s)
 }
@@ -475,6 +477,123 @@ fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
                  schedule with both inputs (intercept at {:.3} s, inputs after it not applied), reading `{name}`; \
                  u2 in rad/s, u1 divided by 30 to share the axis (its bound pi/2 rad/s plots as 0.052).",
                 one.final_time, best.final_time
+            ),
+            plot::lines(&lp)?,
+        );
+    }
+    Ok(())
+}
+
+/// The three-dimensional engagement: a straight-flying target intercepted in
+/// position with the roll and angle-of-attack-rate inputs.
+fn engagement_3d(s: &mut Section) -> Result<()> {
+    let model = F8Model::thesis(Readings::default());
+    let r = model.limits().roll_rate();
+    let a = model.limits().alpha_rate();
+    // The target's track is placed through the point a reference schedule
+    // takes the attacker at 4 s, so an intercept is known to exist; the
+    // optimizer starts from a different schedule.
+    let reference = Schedule::new(vec![
+        (0.6, Input::new(r, 0.0)),
+        (1.4, Input::zeros()),
+        (0.3, Input::new(-r, 0.0)),
+        (0.2, Input::zeros()),
+        (0.03, Input::new(0.0, -a)),
+        (0.5, Input::zeros()),
+        (0.03, Input::new(0.0, a)),
+    ])?;
+    let anchor = fly(&model, &reference, 4.0, OPT_STEP)?.last().position;
+    let (speed, heading) = (450.0, 35f64.to_radians());
+    let target_at = move |t: f64| {
+        nalgebra::Vector3::new(
+            anchor[0] + speed * heading.cos() * (t - 4.0),
+            anchor[1] + speed * heading.sin() * (t - 4.0),
+            anchor[2],
+        )
+    };
+    let channels = [
+        mintime::InputChannel::bang_off_bang(-r, r, true, 3)?,
+        mintime::InputChannel::with_levels(-a, a, vec![0.0, -a, 0.0, a])?,
+    ];
+    let problem = f8::earth::earth_problem(
+        &model,
+        f8::earth::position_output(),
+        mintime::TerminalTarget::moving(target_at),
+        channels,
+        OPT_STEP,
+    )?;
+    let start = mintime::Schedule::new([vec![0.5, 2.0, 0.5], vec![2.0, 0.05, 0.5]], 4.5);
+    let config = switch_config()?;
+    let (feasible, _) = problem.solve_feasible(&start, &config)?;
+    let first = f8::chapter4::solved(&problem, &feasible)?;
+    let best = problem.minimize_time(&feasible, &config)?;
+    let best = f8::chapter4::solved(&problem, &best.schedule)?;
+    s.text(format!(
+        "**A three-dimensional engagement with the roll input** (library default reading: x5 perturbation, \
+         radians, so a roll command of pi/2 rad/s builds a yaw rate of 0.17 rad/s). The target flies straight \
+         and level at {speed} ft/s on a heading of 35 degrees; its track is placed through the point \
+         ({:.0} ft, {:.0} ft, {:.0} ft) that a reference schedule (roll right 0.6 s, left 0.3 s at 2 s, two \
+         0.03 s angle-of-attack-rate pulses) takes the attacker to at 4 s, so an intercept is known to exist. \
+         mintime matches the attacker's earth position to the target's (x, y and altitude at tf) with u1 \
+         bang-off-bang (+, 0, -, 0) and u2 through 0, -0.05, 0, +0.05 rad/s, first solving for a feasible \
+         schedule from roll pulses at 0 s and 2.5 s and an angle-of-attack pulse at 2 s (tf = 4.5 s guessed), \
+         then lowering tf.",
+        anchor[0], anchor[1], anchor[2]
+    ));
+    s.ours(
+        "ch4.engagement.feasible_time",
+        "first intercept found (mintime, from the guess)",
+        "s",
+        first.final_time,
+        &format!(
+            "u1 switches {:?} s, u2 switches {:?} s.",
+            round3(&first.switch_times[0]),
+            round3(&first.switch_times[1])
+        ),
+    );
+    s.ours(
+        "ch4.engagement.minimum_time",
+        "minimum intercept time (mintime continuation)",
+        "s",
+        best.final_time,
+        &format!(
+            "u1 switches {:?} s, u2 switches {:?} s; position residual {:.1e} ft. The reference schedule meets \
+             the target at 4 s.",
+            round3(&best.switch_times[0]),
+            round3(&best.switch_times[1]),
+            best.residual
+        ),
+    );
+    let flights = [
+        ("first intercept", fly(&model, &first.schedule, first.final_time, STEP)?, 0),
+        ("minimum time", fly(&model, &best.schedule, best.final_time, STEP)?, 2),
+    ];
+    let tf_max = first.final_time.max(best.final_time);
+    let target_track: Vec<nalgebra::Vector3<f64>> = (0..=100).map(|k| target_at(tf_max * k as f64 / 100.0)).collect();
+    for (id, title, axis, label) in [
+        ("ch4-engagement-plan", "3-D engagement: plan view", 1, "earth y position (ft)"),
+        ("ch4-engagement-elevation", "3-D engagement: elevation", 2, "altitude (ft)"),
+    ] {
+        let mut lp = plot::LinePlot::new(title, "earth x position (ft)", label);
+        for (name, f, color) in &flights {
+            lp.series.push(Series::line(
+                &format!("attacker, {name} ({:.3} s)", f.last().time),
+                f.samples().iter().map(|x| (x.position[0], x.position[axis])).collect(),
+                *color,
+            ));
+        }
+        lp.series.push(Series::dashed("target track", target_track.iter().map(|p| (p[0], p[axis])).collect(), 1));
+        let end = flights[1].1.last().position;
+        lp.series.push(Series::points("intercept (minimum time)", vec![(end[0], end[axis])], 1));
+        lp.legend = SeriesLabelPosition::UpperLeft;
+        s.figure(
+            id,
+            &format!(
+                "Three-dimensional engagement, {}: the attacker's earth path (x against {}) for mintime's first \
+                 intercept and its minimum-time intercept, and the target's straight track (dashed), reading \
+                 `perturbation,rad,rad/s,theta`; distances in ft.",
+                if axis == 1 { "plan view" } else { "elevation" },
+                if axis == 1 { "y" } else { "altitude" }
             ),
             plot::lines(&lp)?,
         );
