@@ -141,3 +141,36 @@ fn prediction_covariance_grows_along_the_horizon() {
     assert!(var.windows(2).all(|w| w[1] >= w[0]), "angle variance must not shrink without observations");
     assert!(var[var.len() - 1] > 10.0 * var[0]);
 }
+
+mod properties {
+    use director::{Estimator, EstimatorConfig, Observation, wilson_interval};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn covariance_stays_symmetric_and_positive(
+            observations in prop::collection::vec((-1.0f64..1.0, 1e-8f64..1.0, prop::option::of((-1.0f64..1.0, 1e-8f64..1.0))), 1..80),
+            lead in 0usize..40,
+        ) {
+            let mut est = Estimator::new(EstimatorConfig::default(), 0.01).unwrap();
+            for (angle, angle_variance, rate) in observations {
+                est.step(Some(Observation { angle, angle_variance, rate }));
+            }
+            let p = est.predict(1.0, lead as f64 * 0.01, true).unwrap().unwrap();
+            for c in p.covariance() {
+                prop_assert!((c - c.transpose()).amax() <= 1e-12 * c.amax().max(1e-300));
+                let eig = c.symmetric_eigenvalues();
+                prop_assert!(eig.min() >= -1e-12 * c.amax(), "eigenvalues {eig}");
+            }
+        }
+
+        #[test]
+        fn wilson_interval_brackets_the_proportion(n in 1usize..2000, frac in 0.0f64..=1.0) {
+            let k = ((n as f64) * frac).floor() as usize;
+            let (lo, hi) = wilson_interval(k, n, 1.96);
+            let p = k as f64 / n as f64;
+            prop_assert!(0.0 <= lo && lo <= p + 1e-12 && p <= hi + 1e-12 && hi <= 1.0);
+        }
+    }
+}
