@@ -107,7 +107,23 @@ impl PitchPlant {
     /// Inputs are not checked; non-finite inputs give non-finite outputs.
     #[inline]
     pub fn arc(&self, x0: &Vector2<f64>, bang: Bang, duration: f64) -> Vector2<f64> {
-        self.model.response_unchecked(x0, self.torque(bang), duration)
+        self.coefficients(duration).apply(x0, self.torque(bang) / self.inertia())
+    }
+
+    /// The arc coefficients over `t` seconds from one `expm1`: E = t phi_1(-a t),
+    /// PI = t^2 phi_2(-a t) and e^{-a t} (the same quantities as
+    /// `lti::PitchModel::response_unchecked`, three transcendental calls fewer).
+    #[inline]
+    pub(crate) fn coefficients(&self, t: f64) -> ArcCoefficients {
+        let z = -self.decay_rate() * t;
+        if z == 0.0 {
+            return ArcCoefficients { rate: t, position: 0.5 * t * t, decay: 1.0 };
+        }
+        let em1 = z.exp_m1();
+        let phi1 = em1 / z;
+        // phi_2 = (e^z - 1 - z)/z^2 cancels near 0: use lti's series there.
+        let phi2 = if z.abs() < 0.5 { lti::phi2(z) } else { (em1 - z) / (z * z) };
+        ArcCoefficients { rate: t * phi1, position: t * t * phi2, decay: 1.0 + em1 }
     }
 
     /// The state at `t0 + duration` under a one-switch schedule: `first` for
@@ -151,25 +167,24 @@ impl PitchPlant {
             -(-z).ln_1p() / self.decay_rate()
         }
     }
+}
 
-    /// A bound on |x2| over every admissible trajectory from rate `rate0` for
-    /// `horizon` seconds: max(|x2(0)|, max|T|/B) for B > 0, |x2(0)| + max|T| t / J at B = 0.
-    pub(crate) fn rate_bound(&self, rate0: f64, horizon: f64) -> f64 {
-        let u = self.torque_magnitude();
-        let drift = u / self.inertia() * horizon;
-        if self.damping() > 0.0 {
-            rate0.abs().max(u / self.damping()).min(rate0.abs() + drift)
-        } else {
-            rate0.abs() + drift
-        }
-    }
+/// Coefficients of an arc of fixed length: x1 += E x2 + (u/J) PI, x2 = e^{-a t} x2 + (u/J) E.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArcCoefficients {
+    /// E = (1 - e^{-a t})/a.
+    pub(crate) rate: f64,
+    /// PI = (e^{-a t} - 1 + a t)/a^2.
+    pub(crate) position: f64,
+    /// e^{-a t}.
+    pub(crate) decay: f64,
+}
 
-    /// A bound on the state speed |x'| = |(x2, (u - B x2)/J)| over every admissible
-    /// trajectory from rate `rate0` for `horizon` seconds.
-    pub(crate) fn speed_bound(&self, rate0: f64, horizon: f64) -> f64 {
-        let v = self.rate_bound(rate0, horizon);
-        let accel = (self.torque_magnitude() + self.damping() * v) / self.inertia();
-        v.hypot(accel)
+impl ArcCoefficients {
+    /// The state after the arc from `x0` with acceleration `accel` = u/J.
+    #[inline]
+    pub(crate) fn apply(&self, x0: &Vector2<f64>, accel: f64) -> Vector2<f64> {
+        Vector2::new(x0[0] + self.rate * x0[1] + accel * self.position, self.decay * x0[1] + accel * self.rate)
     }
 }
 
@@ -184,6 +199,21 @@ pub(crate) fn finite_state(what: &'static str, x: &Vector2<f64>) -> Result<()> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn arcs_match_lti_closed_form() {
+        for b in [0.0, 1e-12, 1e-3, 0.4, 1.0, 3.0] {
+            let p = PitchPlant::new(1.7, b, -0.9, 1.3).unwrap();
+            let x0 = Vector2::new(0.3, -0.8);
+            for t in [0.0, 1e-9, 0.01, 0.3, 1.0, 2.9, 7.5, 30.0, -1.2] {
+                for bang in [Bang::Max, Bang::Min] {
+                    let ours = p.arc(&x0, bang, t);
+                    let lti = p.model().response_unchecked(&x0, p.torque(bang), t);
+                    assert_relative_eq!(ours, lti, epsilon = 1e-14, max_relative = 1e-13);
+                }
+            }
+        }
+    }
 
     #[test]
     fn bad_parameters() {

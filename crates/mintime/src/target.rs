@@ -24,6 +24,14 @@ pub trait Target {
     /// An upper bound on the Euclidean speed |y'(t)| for t in [start, end].
     fn speed_bound(&self, start: f64, end: f64) -> f64;
 
+    /// A lower bound on lambda . y'(t) for t in [start, end]. The default,
+    /// -|lambda| times the speed bound, holds for any target; tabulated targets
+    /// return the exact minimum of their interpolant, which lets the robust
+    /// solver take much longer certified steps.
+    fn rate_lower_bound(&self, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
+        -lambda.norm() * self.speed_bound(start, end)
+    }
+
     /// The time span on which the target is defined.
     fn domain(&self) -> (f64, f64) {
         (f64::NEG_INFINITY, f64::INFINITY)
@@ -98,6 +106,8 @@ pub struct SampledTarget {
     rates: Option<Vec<Vector2<f64>>>,
     /// Per piece, the bound on |p'| over the piece.
     piece_speed: Vec<f64>,
+    /// Per piece, p'(t) = A s^2 + B s + C in the local coordinate s.
+    piece_rates: Vec<[Vector2<f64>; 3]>,
 }
 
 impl SampledTarget {
@@ -144,7 +154,8 @@ impl SampledTarget {
             finite("target sample", y[0])?;
             finite("target sample", y[1])?;
         }
-        let mut s = Self { times, states, rates, piece_speed: Vec::new() };
+        let mut s = Self { times, states, rates, piece_speed: Vec::new(), piece_rates: Vec::new() };
+        s.piece_rates = (0..s.times.len() - 1).map(|k| s.piece_rate(k)).collect();
         s.piece_speed = (0..s.times.len() - 1).map(|k| s.piece_bound(k)).collect();
         Ok(s)
     }
@@ -165,25 +176,30 @@ impl SampledTarget {
         k.saturating_sub(1).min(self.times.len() - 2)
     }
 
+    /// The derivative of piece k in its local coordinate s in [0, 1]:
+    /// p'(t) = A s^2 + B s + C (A = B = 0 for linear interpolation).
+    fn piece_rate(&self, k: usize) -> [Vector2<f64>; 3] {
+        let h = self.times[k + 1] - self.times[k];
+        let slope = (self.states[k + 1] - self.states[k]) / h;
+        match &self.rates {
+            None => [Vector2::zeros(), Vector2::zeros(), slope],
+            Some(r) => {
+                let (m0, m1) = (r[k], r[k + 1]);
+                [slope * -6.0 + (m0 + m1) * 3.0, slope * 6.0 - m0 * 4.0 - m1 * 2.0, m0]
+            }
+        }
+    }
+
     /// max |p'| over piece k: each component's derivative is a quadratic in the
     /// local coordinate, maximized at the ends or at its vertex.
     fn piece_bound(&self, k: usize) -> f64 {
-        let h = self.times[k + 1] - self.times[k];
-        let (y0, y1) = (self.states[k], self.states[k + 1]);
-        let slope = (y1 - y0) / h;
-        let Some(rates) = &self.rates else {
-            return slope.norm();
-        };
-        let (m0, m1) = (rates[k], rates[k + 1]);
+        let [a, b, c] = self.piece_rates[k];
         let mut sq = 0.0;
-        for c in 0..2 {
-            // p'(s) = A s^2 + B s + C on s in [0, 1].
-            let a = -6.0 * slope[c] + 3.0 * m0[c] + 3.0 * m1[c];
-            let b = 6.0 * slope[c] - 4.0 * m0[c] - 2.0 * m1[c];
-            let q = |s: f64| (a * s + b) * s + m0[c];
+        for i in 0..2 {
+            let q = |s: f64| (a[i] * s + b[i]) * s + c[i];
             let mut m = q(0.0).abs().max(q(1.0).abs());
-            if a != 0.0 {
-                let v = -b / (2.0 * a);
+            if a[i] != 0.0 {
+                let v = -b[i] / (2.0 * a[i]);
                 if (0.0..=1.0).contains(&v) {
                     m = m.max(q(v).abs());
                 }
@@ -217,6 +233,29 @@ impl Target for SampledTarget {
     fn speed_bound(&self, start: f64, end: f64) -> f64 {
         let (a, b) = (self.piece(start), self.piece(end));
         self.piece_speed[a..=b].iter().copied().fold(0.0, f64::max)
+    }
+
+    fn rate_lower_bound(&self, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
+        let (first, last) = (self.piece(start), self.piece(end));
+        let mut low = f64::INFINITY;
+        for k in first..=last {
+            let h = self.times[k + 1] - self.times[k];
+            let s0 = ((start - self.times[k]) / h).clamp(0.0, 1.0);
+            let s1 = ((end - self.times[k]) / h).clamp(0.0, 1.0);
+            let [a, b, c] = self.piece_rates[k];
+            // lambda . p'(s) = qa s^2 + qb s + qc on [s0, s1].
+            let (qa, qb, qc) = (lambda.dot(&a), lambda.dot(&b), lambda.dot(&c));
+            let q = |s: f64| (qa * s + qb) * s + qc;
+            let mut m = q(s0).min(q(s1));
+            if qa != 0.0 {
+                let v = -qb / (2.0 * qa);
+                if v > s0 && v < s1 {
+                    m = m.min(q(v));
+                }
+            }
+            low = low.min(m);
+        }
+        low
     }
 
     fn domain(&self) -> (f64, f64) {

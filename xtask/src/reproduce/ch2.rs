@@ -26,7 +26,7 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
          (2) Pontryagin's costate lambda_2 = lambda_1/a + c e^{a t} changes sign at most once, so the time-optimal \
          control to a fixed point is bang-bang with at most one switch for any bounds Tmin < Tmax; both sequences \
          are solved exactly (a monotone 1-D root in the first-arc duration on each side of zero switch rate) and the \
-         faster kept. (3) For a moving target, `earliest_intercept` scans the final time with a Lipschitz \
+         faster kept. (3) For a moving target, `earliest_intercept` scans the final time with a rate-bound \
          certificate (distance from the target to the attacker's convex reachable set, bounded below through the \
          support function) and refines the entry time on a closed-form membership gap; the thesis's Taylor \
          iteration (Eq. 2.11) is reproduced separately with the readings named below.",
@@ -235,12 +235,7 @@ fn thesis_target_rhs(_t: f64, y: &Vector2<f64>) -> Vector2<f64> {
 /// Table rows of every reading, and the successful results by reading name.
 type Readings = (Vec<Vec<String>>, Vec<(String, ThesisIntercept)>);
 
-fn readings_table<T: Target>(
-    plant: &PitchPlant,
-    target: &T,
-    horizon: f64,
-    step: f64,
-) -> Result<Readings> {
+fn readings_table<T: Target>(plant: &PitchPlant, target: &T, horizon: f64, step: f64) -> Result<Readings> {
     let mut rows = Vec::new();
     let mut kept = Vec::new();
     for derivative in [DerivativeReading::AsPrinted, DerivativeReading::PrintedPartials, DerivativeReading::Corrected] {
@@ -479,7 +474,7 @@ fn well_posed(s: &mut Section) -> Result<()> {
     );
     s.ours(
         "ch2.wellposed.uncertified",
-        "total length of scan probes without a Lipschitz certificate",
+        "total length of scan probes without a certificate",
         "s",
         hit.uncertified,
         "every other final time before tf is certified free of intercepts",

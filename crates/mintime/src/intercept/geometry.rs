@@ -61,27 +61,56 @@ pub(crate) fn gap(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, z: &Vecto
     }
 }
 
-/// The support point of R(T) in direction `lambda`: the bang-bang state maximizing lambda . x.
-fn support_point(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, lambda: &Vector2<f64>) -> Vector2<f64> {
-    // eta(sigma) = lambda^T Phi(sigma) b ~ lambda2 + (lambda1 - a lambda2) E(sigma), sigma = time to go.
-    let a = plant.decay_rate();
-    let slope = lambda[0] - a * lambda[1];
-    let end_sign = if lambda[1] != 0.0 { lambda[1] } else { slope };
-    let last = if end_sign > 0.0 { Bang::Max } else { Bang::Min };
-    let crossing = if slope != 0.0 { -lambda[1] / slope } else { -1.0 };
-    if crossing > 0.0 && crossing < plant.rate_integral(horizon) {
-        let to_go = plant.rate_integral_inverse(crossing).min(horizon);
-        plant.one_switch(x0, last.other(), horizon - to_go, horizon)
-    } else {
-        plant.arc(x0, last, horizon)
+/// The parts of R(T) that do not depend on the direction: the free response
+/// Phi(T) x0 and the input integral int_0^T Phi(s) b ds = (PI(T), E(T))/J,
+/// so that each support point costs one logarithm.
+struct Reach<'a> {
+    plant: &'a PitchPlant,
+    free: Vector2<f64>,
+    input: Vector2<f64>,
+    rate_integral: f64,
+}
+
+impl<'a> Reach<'a> {
+    fn new(plant: &'a PitchPlant, x0: &Vector2<f64>, horizon: f64) -> Self {
+        let c = plant.coefficients(horizon);
+        let free = c.apply(x0, 0.0);
+        let input = Vector2::new(c.position, c.rate) / plant.inertia();
+        Self { plant, free, input, rate_integral: c.rate }
+    }
+
+    /// The input integral over the last sigma seconds, where E(sigma) = e.
+    fn input_to_go(&self, e: f64) -> Vector2<f64> {
+        let p = self.plant;
+        let a = p.decay_rate();
+        let sigma = p.rate_integral_inverse(e);
+        // PI(sigma) = sigma^2 phi_2(-a sigma) = (sigma - E)/a; the latter is free of cancellation for a sigma >= 1/2.
+        let position = if a * sigma < 0.5 { sigma * sigma * lti::phi2(-a * sigma) } else { (sigma - e) / a };
+        Vector2::new(position, e) / p.inertia()
+    }
+
+    /// The support point of R(T) in direction `lambda`: the bang-bang state maximizing lambda . x.
+    fn support_point(&self, lambda: &Vector2<f64>) -> Vector2<f64> {
+        // eta(sigma) = lambda^T Phi(sigma) b ~ lambda2 + (lambda1 - a lambda2) E(sigma), sigma = time to go.
+        let p = self.plant;
+        let slope = lambda[0] - p.decay_rate() * lambda[1];
+        let end_sign = if lambda[1] != 0.0 { lambda[1] } else { slope };
+        let last = if end_sign > 0.0 { Bang::Max } else { Bang::Min };
+        let crossing = if slope != 0.0 { -lambda[1] / slope } else { -1.0 };
+        if crossing > 0.0 && crossing < self.rate_integral {
+            let late = self.input_to_go(crossing);
+            self.free + (self.input - late) * p.torque(last.other()) + late * p.torque(last)
+        } else {
+            self.free + self.input * p.torque(last)
+        }
     }
 }
 
 /// f(theta) = lambda . (z - x*(lambda)) and its slope df/dtheta = lambda_perp . (z - x*) (Danskin).
-fn support_gap(plant: &PitchPlant, x0: &Vector2<f64>, horizon: f64, z: &Vector2<f64>, theta: f64) -> (f64, f64) {
+fn support_gap(reach: &Reach<'_>, z: &Vector2<f64>, theta: f64) -> (f64, f64) {
     let (s, c) = theta.sin_cos();
     let lambda = Vector2::new(c, s);
-    let d = z - support_point(plant, x0, horizon, &lambda);
+    let d = z - reach.support_point(&lambda);
     (lambda.dot(&d), Vector2::new(-s, c).dot(&d))
 }
 
@@ -99,7 +128,8 @@ pub(crate) fn distance_lower_bound(
     theta: f64,
     evaluations: usize,
 ) -> (f64, f64) {
-    let eval = |t: f64| support_gap(plant, x0, horizon, z, t);
+    let reach = Reach::new(plant, x0, horizon);
+    let eval = |t: f64| support_gap(&reach, z, t);
     let (mut a, (f_a, mut s_a)) = (theta, eval(theta));
     let (mut best, mut best_theta) = (f_a, theta);
     let mut used = 1;
@@ -109,10 +139,20 @@ pub(crate) fn distance_lower_bound(
             best_theta = t;
         }
     };
-    // Expand in the uphill direction until the slope changes sign.
-    let mut step = 0.01f64.copysign(s_a);
+    // Expand in the uphill direction until the slope changes sign. The first
+    // step is Newton's with the curvature of the boundary neglected,
+    // d(slope)/d(theta) ~ -f, which overshoots slightly and so brackets at once.
+    let mut step = if f_a > 0.0 { (1.5 * s_a / f_a).clamp(-0.5, 0.5) } else { 0.003f64.copysign(s_a) };
+    if step.abs() < 1e-4 {
+        step = 1e-4f64.copysign(s_a);
+    }
     let mut b = a;
     let mut s_b = s_a;
+    // An angle error e costs about f e^2 / 2 of the bound; |slope| <= 1e-3 f means e <~ 1e-3.
+    let flat = |f: f64, s: f64| f > 0.0 && s.abs() <= 1e-3 * f;
+    if flat(f_a, s_a) {
+        return (best, best_theta);
+    }
     while used < evaluations && s_b.signum() == s_a.signum() && s_a != 0.0 {
         a = b;
         s_a = s_b;
@@ -128,13 +168,16 @@ pub(crate) fn distance_lower_bound(
     }
     // Illinois secant on the slope inside [a, b].
     let mut side = 0;
-    // The bound's error is second order in the angle error, so 1e-4 rad suffices.
-    while used < evaluations && s_a.signum() != s_b.signum() && (b - a).abs() > 1e-4 {
+    // The bound's error is second order in the angle error, so 1e-3 rad suffices.
+    while used < evaluations && s_a.signum() != s_b.signum() && (b - a).abs() > 1e-3 {
         let t = b - s_b * (b - a) / (s_b - s_a);
         let t = if t.is_finite() && (t - a) * (t - b) < 0.0 { t } else { 0.5 * (a + b) };
         let (f, s) = eval(t);
         used += 1;
         consider(t, f);
+        if flat(f, s) {
+            break;
+        }
         if s.signum() == s_b.signum() {
             b = t;
             s_b = s;
@@ -152,6 +195,30 @@ pub(crate) fn distance_lower_bound(
         }
     }
     (best, best_theta)
+}
+
+/// An upper bound on dh/dT over horizons [t_a, t_b] for the support function h(T, lambda):
+/// dh/dT = lambda1 v0 + max_u c(T) (u - B v0)/J with c(T) = lambda1 E(T) + lambda2 e^{-aT}
+/// (differentiate h = lambda^T Phi(T) x0 + int_0^T max_u lambda^T Phi(s) b u ds). c is
+/// monotone in T, and the maximum over u is convex in c, so the window's endpoints bound it.
+pub(crate) fn support_rate_bound(
+    plant: &PitchPlant,
+    x0: &Vector2<f64>,
+    t_a: f64,
+    t_b: f64,
+    lambda: &Vector2<f64>,
+) -> f64 {
+    let c = |t: f64| {
+        let k = plant.coefficients(t);
+        lambda[0] * k.rate + lambda[1] * k.decay
+    };
+    let v0 = x0[1];
+    let accel = |c: f64| {
+        let hi = c * (plant.torque_max() - plant.damping() * v0);
+        let lo = c * (plant.torque_min() - plant.damping() * v0);
+        hi.max(lo) / plant.inertia()
+    };
+    lambda[0] * v0 + accel(c(t_a)).max(accel(c(t_b)))
 }
 
 #[cfg(test)]
@@ -174,6 +241,25 @@ mod tests {
                 assert!(gap(&p, &x0, horizon, &(b + Vector2::new(out, 0.0))).gap > 0.0);
                 assert!(gap(&p, &x0, horizon, &(b - Vector2::new(out, 0.0))).gap < 0.0);
             }
+        }
+    }
+
+    #[test]
+    fn support_point_maximizes_over_the_boundary() {
+        let p = PitchPlant::new(1.3, 0.7, -0.6, 1.1).unwrap();
+        let x0 = Vector2::new(0.4, 0.2);
+        let reach = Reach::new(&p, &x0, 3.0);
+        for k in 0..24 {
+            let theta = k as f64 * std::f64::consts::PI / 12.0 + 0.1;
+            let lambda = Vector2::new(theta.cos(), theta.sin());
+            let best = reach.support_point(&lambda).dot(&lambda);
+            let mut brute = f64::NEG_INFINITY;
+            for first in [Bang::Max, Bang::Min] {
+                for i in 0..=3000 {
+                    brute = brute.max(p.one_switch(&x0, first, 3.0 * i as f64 / 3000.0, 3.0).dot(&lambda));
+                }
+            }
+            assert!(best >= brute - 1e-12 && best <= brute + 1e-5, "theta {theta}: {best} vs {brute}");
         }
     }
 

@@ -1,30 +1,38 @@
-//! The robust earliest-intercept solver: a Lipschitz-certified scan over the
-//! final time, then a bracketed root of the membership gap.
+//! The robust earliest-intercept solver: a certified scan over the final
+//! time, then a bracketed root of the membership gap.
 //!
-//! Let d(t) = dist(y(t), R(t - t0)) be the distance from the target to the
-//! attacker's reachable set. It is Lipschitz with constant
-//! L = sup|y'| + sup|x'| (the target moves at most sup|y'| per second, and the
-//! reachable set moves at most sup|x'| in Hausdorff distance, because every
-//! reachable state continues along some admissible trajectory and came from
-//! one). An intercept at t needs d(t) = 0. Given a lower bound D <= d(t) (from
-//! the support function), no intercept exists in [t, t + D/L): the scan steps
-//! by exactly that amount, so every skipped interval is certified. When the
-//! certified step falls below `min_step` the scan probes `min_step` ahead
-//! without a certificate; the result reports the total length of such probes
-//! (`uncertified`), within which only a contact shorter than `min_step` could
-//! hide. The first probe found inside R brackets the entry time, which is
-//! refined on the continuous membership gap by bisection with secant steps.
-//! At the entry time the target lies on the boundary of R, so it is met by a
-//! one-switch bang-bang control, and no intercept by any admissible control
-//! (one switch or more) exists earlier.
+//! R(T) is the attacker's reachable set T seconds after t0 (convex, compact).
+//! For any unit vector lambda, f(t) = lambda . y(t) - h(t - t0, lambda) is a
+//! lower bound on the distance from the target y(t) to R(t - t0), where h is
+//! the support function of R; f > 0 proves that no admissible control meets
+//! the target at t. f is C^1 in t with f' = lambda . y' - dh/dT, and
+//! dh/dT = lambda1 v0 + max_u c(T)(u - B v0)/J with c(T) monotone, so over a
+//! window [t, t + w] both terms are bounded in closed form (the target's part
+//! by [`Target::rate_lower_bound`], exact for tabulated targets). The scan
+//! picks lambda by maximizing f at t (so f(t) is the true distance when the
+//! target is outside), and steps by f(t) / (largest decrease rate on the
+//! window): every skipped interval is certified free of intercepts, and near
+//! an entry the steps shrink superlinearly because the decrease-rate bound
+//! tightens with the window. When a certified step falls below `min_step` the
+//! scan probes `min_step` ahead without a certificate; the result reports the
+//! total length of such probes (`uncertified`), within which only a contact
+//! shorter than `min_step` could hide. The first probe found inside R
+//! brackets the entry time, which is refined on the continuous membership gap
+//! by bisection with Illinois secant steps. At the entry time the target lies
+//! on the boundary of R, which consists of one-switch bang-bang trajectories,
+//! so the intercept is met with one switch and no admissible control (with
+//! any number of switches) meets the target earlier.
 
 use nalgebra::Vector2;
 
-use super::geometry::{distance_lower_bound, gap};
+use super::geometry::{distance_lower_bound, gap, support_rate_bound};
 use crate::error::finite;
 use crate::plant::finite_state;
 use crate::target::{Target, checked_state};
 use crate::{Bang, Error, PitchPlant, Result};
+
+/// Longest window, in seconds, over which one certified step bounds the rates.
+const MAX_WINDOW: f64 = 4.0;
 
 /// Limits of the robust intercept solver, validated at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,8 +137,6 @@ impl PitchPlant {
         finite("t0", t0)?;
         finite_state("x0", x0)?;
         let end = t0 + config.horizon;
-        let lipschitz = target.speed_bound(t0, end) + self.speed_bound(x0[1], config.horizon);
-        finite("target speed bound", lipschitz)?;
         let mut evaluations = 1;
         let z0 = checked_state(target, t0)?;
         if z0 == *x0 {
@@ -146,18 +152,18 @@ impl PitchPlant {
         }
         let d0 = z0 - x0;
         let mut theta = d0[1].atan2(d0[0]);
-        let mut closest = (z0 - x0).norm();
+        let mut closest = d0.norm();
         let mut uncertified = 0.0;
-        let (mut t, mut z, mut g_t) = (t0, z0, gap(self, x0, 0.0, &z0).gap);
+        let (mut t, mut z) = (t0, z0);
+        let (mut bound, angle) = distance_lower_bound(self, x0, 0.0, &z, theta, config.support_iterations);
+        theta = angle;
         loop {
-            // Step from t by the certified amount D/L, or probe min_step ahead.
-            let (bound, angle) = distance_lower_bound(self, x0, t - t0, &z, theta, config.support_iterations);
-            theta = angle;
+            // Step from t by a certified amount, or probe min_step ahead.
             closest = closest.min(bound.max(0.0));
             if t >= end {
                 return Err(Error::NoIntercept { start: t0, end, closest_distance: closest });
             }
-            let certified = if lipschitz > 0.0 { bound / lipschitz } else { f64::INFINITY };
+            let certified = self.certified_step(t0, x0, target, t, end, bound, theta);
             let step = if certified >= config.min_step { certified } else { config.min_step };
             let next = (t + step).min(end);
             if step > certified {
@@ -168,12 +174,52 @@ impl PitchPlant {
                 return Err(Error::ScanBudget { limit: config.max_evaluations, certified_until: t });
             }
             let z_next = checked_state(target, next)?;
-            let g_next = gap(self, x0, next - t0, &z_next).gap;
-            if g_next <= 0.0 {
-                return self.refine(t0, x0, target, config, (t, g_t), (next, g_next), uncertified, evaluations);
+            let (next_bound, angle) =
+                distance_lower_bound(self, x0, next - t0, &z_next, theta, config.support_iterations);
+            theta = angle;
+            // A positive distance bound proves the target outside the reachable set; only
+            // otherwise is the (exact) membership gap needed.
+            if next_bound <= 0.0 {
+                let g_next = gap(self, x0, next - t0, &z_next).gap;
+                if g_next <= 0.0 {
+                    let g_t = gap(self, x0, t - t0, &z).gap;
+                    return self.refine(t0, x0, target, config, (t, g_t), (next, g_next), uncertified, evaluations);
+                }
             }
-            (t, z, g_t) = (next, z_next, g_next);
+            (t, z, bound) = (next, z_next, next_bound);
         }
+    }
+
+    /// The longest step from `t` over which f(s) = lambda . y(s) - h(s - t0, lambda)
+    /// provably stays positive, given f(t) = `bound` > 0: f decreases at most at
+    /// the rate max dh/dT - min lambda . y' over the window, both bounded on the
+    /// window itself. The window is first sized by the rates at `t`, then the
+    /// step is cut to what the window's bound certifies.
+    #[allow(clippy::too_many_arguments)]
+    fn certified_step<T: Target + ?Sized>(
+        &self,
+        t0: f64,
+        x0: &Vector2<f64>,
+        target: &T,
+        t: f64,
+        end: f64,
+        bound: f64,
+        theta: f64,
+    ) -> f64 {
+        if bound.is_nan() || bound <= 0.0 {
+            return 0.0;
+        }
+        let (s, c) = theta.sin_cos();
+        let lambda = Vector2::new(c, s);
+        let rate = |window_end: f64| {
+            support_rate_bound(self, x0, t - t0, window_end - t0, &lambda)
+                - target.rate_lower_bound(&lambda, t, window_end)
+        };
+        let local = rate(t);
+        // Windows are capped at MAX_WINDOW so that the target's rate bound stays local (and cheap).
+        let window = if local > 0.0 { (2.0 * bound / local).min(end - t) } else { end - t }.min(MAX_WINDOW);
+        let worst = rate(t + window);
+        if worst <= 0.0 { window } else { window.min(bound / worst) }
     }
 
     /// Bisection with secant (Illinois) steps on the membership gap over [lo, hi],
