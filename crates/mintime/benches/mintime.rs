@@ -58,5 +58,32 @@ fn intercept(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, fixed_point, intercept);
+fn warm_intercept(c: &mut Criterion) {
+    // Re-planning from the previous intercept (a pilot loop): Newton on (t1, tf) from a guess 0.05 s off.
+    let plant = PitchPlant::new(1.0, 1.0, -1.0, 1.0).expect("valid plant");
+    let f = |t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[1] + 0.6 * (0.4 * t).cos());
+    let target = ode_target(f, 0.0, Vector2::new(2.0, 0.3), 0.1, 300).expect("finite target");
+    let config = InterceptConfig::new(30.0).expect("valid config");
+    let hit = plant.earliest_intercept(0.0, &Vector2::zeros(), &target, &config).expect("intercept exists");
+    c.bench_function("refine_intercept warm start (Newton), RK4 target", |bench| {
+        bench.iter(|| {
+            black_box(
+                plant
+                    .refine_intercept(
+                        0.0,
+                        &Vector2::zeros(),
+                        &target,
+                        hit.first,
+                        black_box(hit.switch_time + 0.05),
+                        black_box(hit.final_time - 0.05),
+                        &config,
+                    )
+                    .map(|s| s.final_time)
+                    .ok(),
+            )
+        })
+    });
+}
+
+criterion_group!(benches, fixed_point, intercept, warm_intercept);
 criterion_main!(benches);

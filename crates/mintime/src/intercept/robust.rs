@@ -278,3 +278,74 @@ impl PitchPlant {
         })
     }
 }
+
+impl PitchPlant {
+    /// Newton's method on the two intercept equations x(tf; t1) = y(tf) in the
+    /// unknowns (t1, tf), from a guess: for warm-started re-solves (a pilot
+    /// loop re-planning every step from the previous intercept). The Jacobian
+    /// is exact in the switch time (Phi(tf - t1) b (u_a - u_b)) and uses
+    /// x'(tf) - y'(tf) in the final time, with y' by a central difference.
+    /// It converges quadratically near a transversal intercept but certifies
+    /// nothing: the result has `certified_until = t0`. Iterations are limited by
+    /// the configuration's evaluation budget; steps stop at its time tolerance.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteValue`]; target errors; [`Error::IterationLimit`] when it
+    /// does not converge (a singular Jacobian, a guess too far away).
+    #[allow(clippy::too_many_arguments)]
+    pub fn refine_intercept<T: Target + ?Sized>(
+        &self,
+        t0: f64,
+        x0: &Vector2<f64>,
+        target: &T,
+        first: Bang,
+        switch_time: f64,
+        final_time: f64,
+        config: &InterceptConfig,
+    ) -> Result<Intercept> {
+        finite("t0", t0)?;
+        finite_state("x0", x0)?;
+        finite("switch_time", switch_time)?;
+        finite("final_time", final_time)?;
+        let (mut t1, mut tf) = (switch_time, final_time.max(t0));
+        let mut residual = f64::INFINITY;
+        let limit = config.max_evaluations.min(100);
+        for evaluations in 1..=limit {
+            t1 = t1.clamp(t0, tf);
+            let y = checked_state(target, tf)?;
+            let x = self.one_switch(x0, first, t1 - t0, tf - t0);
+            let miss = x - y;
+            residual = miss.norm();
+            let h = 1e-6 * (1.0 + tf.abs());
+            let rate = (checked_state(target, tf + h)? - checked_state(target, tf - h)?) / (2.0 * h);
+            let last = if t1 < tf { first.other() } else { first };
+            let x_rate = Vector2::new(x[1], (self.torque(last) - self.damping() * x[1]) / self.inertia());
+            let d_switch = self.switch_sensitivity(first, t1 - t0, tf - t0);
+            let d_final = x_rate - rate;
+            let det = d_switch[0] * d_final[1] - d_switch[1] * d_final[0];
+            if det == 0.0 || !det.is_finite() {
+                break;
+            }
+            // Cramer's rule for [d_switch d_final] (dt1, dtf) = -miss.
+            let dt1 = -(miss[0] * d_final[1] - miss[1] * d_final[0]) / det;
+            let dtf = -(d_switch[0] * miss[1] - d_switch[1] * miss[0]) / det;
+            t1 += dt1;
+            tf = (tf + dtf).max(t0);
+            if dt1.abs().max(dtf.abs()) <= config.time_tolerance.max(1e-15 * tf.abs()) {
+                let t1 = t1.clamp(t0, tf);
+                let y = checked_state(target, tf)?;
+                let miss = (self.one_switch(x0, first, t1 - t0, tf - t0) - y).norm();
+                return Ok(Intercept {
+                    first,
+                    switch_time: t1,
+                    final_time: tf,
+                    miss,
+                    certified_until: t0,
+                    uncertified: 0.0,
+                    evaluations,
+                });
+            }
+        }
+        Err(Error::IterationLimit { method: "refine_intercept", limit, residual })
+    }
+}

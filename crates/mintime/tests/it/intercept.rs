@@ -79,3 +79,20 @@ fn sampled_target_intercept() {
     let b = p.earliest_intercept(0.0, &Vector2::zeros(), &closure, &c).unwrap();
     assert!((a.final_time - b.final_time).abs() < 1e-9);
 }
+
+#[test]
+fn newton_refinement_recovers_the_certified_intercept() {
+    let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+    let f = |t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[1] + 0.6 * (0.4 * t).cos());
+    let target = ode_target(f, 0.0, Vector2::new(2.0, 0.3), 0.1, 300).unwrap();
+    let c = InterceptConfig::new(30.0).unwrap();
+    let hit = p.earliest_intercept(0.0, &Vector2::zeros(), &target, &c).unwrap();
+    for (d1, df) in [(0.05, -0.03), (-0.1, 0.1), (0.0, 0.2)] {
+        let near = p
+            .refine_intercept(0.0, &Vector2::zeros(), &target, hit.first, hit.switch_time + d1, hit.final_time + df, &c)
+            .unwrap();
+        assert!((near.final_time - hit.final_time).abs() < 1e-9, "{near:?} vs {hit:?}");
+        assert!((near.switch_time - hit.switch_time).abs() < 1e-9);
+        assert!(near.miss < 1e-9);
+    }
+}
