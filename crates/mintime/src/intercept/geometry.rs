@@ -264,6 +264,22 @@ mod tests {
     }
 
     #[test]
+    fn support_rate_matches_finite_differences() {
+        // dh/dT at a single horizon is the window bound with t_a = t_b.
+        let p = PitchPlant::new(1.3, 0.7, -0.6, 1.1).unwrap();
+        let x0 = Vector2::new(0.4, -0.3);
+        for k in 0..12 {
+            let theta = k as f64 * std::f64::consts::PI / 6.0 + 0.2;
+            let lambda = Vector2::new(theta.cos(), theta.sin());
+            let h = |t: f64| Reach::new(&p, &x0, t).support_point(&lambda).dot(&lambda);
+            let (t, d) = (1.7, 1e-6);
+            let fd = (h(t + d) - h(t - d)) / (2.0 * d);
+            let exact = support_rate_bound(&p, &x0, t, t, &lambda);
+            assert!((fd - exact).abs() < 1e-7, "theta {theta}: {fd} vs {exact}");
+        }
+    }
+
+    #[test]
     fn lower_bound_never_exceeds_true_distance() {
         let p = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
         let x0 = Vector2::zeros();
