@@ -14,9 +14,9 @@
 //! dx1/dt1 = (1/B)(2 + e^{-a(t1-t0)} - e^{-a(t2-t1)}) - (e^{-a(t1-t0)} + e^{-a(t2-t1)})
 //! and dx2/dt1 = (2/J) e^{-a(t2-t1)}. The exact sensitivity of Eq. 2.10 is
 //! dx/dt1 = Phi(t2 - t1) b (u_a - u_b) = ((u_a - u_b)/B (1 - e^{-a(t2-t1)}), (u_a - u_b)/J e^{-a(t2-t1)}).
-//! The printed dx1/dt1 differs from it by (1/B - 1)(e^{-a(t1-t0)} + e^{-a(t2-t1)}),
-//! so it is right exactly when B = 1 (and u = +-1, J = 1, as in the example); the
-//! printed dx2/dt1 is right for u = +-1.
+//! For u = +-1 the printed dx1/dt1 differs from it by (1/B - 1)(e^{-a(t1-t0)} + e^{-a(t2-t1)})
+//! for any J, so it is right exactly when B = 1 (the example's plant); the
+//! printed dx2/dt1 is right for u = +-1. The duplicated dx1/dt1 in dP/dt1 is wrong for every plant.
 
 use nalgebra::Vector2;
 
