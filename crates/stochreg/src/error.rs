@@ -109,6 +109,22 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// A grid for the Kolmogorov solver too coarse to resolve the target set.
+    #[error("grid too coarse: {what} = {cells}, at least {required} needed")]
+    GridTooCoarse {
+        /// Which resolution.
+        what: &'static str,
+        /// The number given.
+        cells: f64,
+        /// The least number accepted.
+        required: f64,
+    },
+    /// A sparse factorization or solve inside the Kolmogorov solver failed.
+    #[error("sparse linear algebra failed: {what}")]
+    SparseSolve {
+        /// Which operation.
+        what: &'static str,
+    },
 }
 
 /// `Result` with this crate's [`Error`] as the default error.

@@ -33,6 +33,7 @@ pub mod chapter3;
 mod energy;
 mod error;
 mod intervals;
+pub mod kolmogorov;
 mod montecarlo;
 mod normal;
 mod problem;
