@@ -13,12 +13,16 @@
 //! target is outside), and steps by f(t) / (largest decrease rate on the
 //! window): every skipped interval is certified free of intercepts, and near
 //! an entry the steps shrink superlinearly because the decrease-rate bound
-//! tightens with the window. When a certified step falls below `min_step` the
-//! scan probes `min_step` ahead without a certificate; the result reports the
+//! tightens with the window. When a certified step falls below `min_step`
+//! and the bound has stopped falling fast (a grazing approach), the scan
+//! probes `min_step` ahead without a certificate; the result reports the
 //! total length of such probes (`uncertified`), within which only a contact
-//! shorter than `min_step` could hide. The first probe found inside R
-//! brackets the entry time, which is refined on the continuous membership gap
-//! by bisection with Illinois secant steps. At the entry time the target lies
+//! shorter than `min_step` could hide. The scan ends either when the target is
+//! within 1e-9 (relative) of R, would reach it within ten time tolerances at
+//! the current approach rate, and the boundary point with the target's rate
+//! is within 1e-9 of it (that point is then the intercept), or at the first
+//! probe found inside R, which brackets the entry time for bisection with
+//! Illinois secant steps on the continuous membership gap. At the entry time the target lies
 //! on the boundary of R, which consists of one-switch bang-bang trajectories,
 //! so the intercept is met with one switch and no admissible control (with
 //! any number of switches) meets the target earlier.
@@ -155,6 +159,7 @@ impl PitchPlant {
         let mut closest = d0.norm();
         let mut uncertified = 0.0;
         let (mut t, mut z) = (t0, z0);
+        let mut previous_bound = f64::INFINITY;
         let (mut bound, angle) = distance_lower_bound(self, x0, 0.0, &z, theta, config.support_iterations);
         theta = angle;
         loop {
@@ -164,7 +169,36 @@ impl PitchPlant {
                 return Err(Error::NoIntercept { start: t0, end, closest_distance: closest });
             }
             let certified = self.certified_step(t0, x0, target, t, end, bound, theta);
-            let step = if certified >= config.min_step { certified } else { config.min_step };
+            // The target is within `bound` of R and would reach it within about
+            // `certified` seconds at the current approach rate: the support point
+            // is the intercept, to the time tolerance.
+            let tiny = 1e-9 * (1.0 + z.norm());
+            if bound > 0.0 && certified <= 10.0 * config.time_tolerance && bound <= tiny {
+                // The boundary point with the target's rate (the membership gap's) is the
+                // intercept when it lies within the tolerance too.
+                let g = gap(self, x0, t - t0, &z);
+                let miss = (self.one_switch(x0, g.first, g.switch_after, t - t0) - z).norm();
+                if miss <= tiny {
+                    return Ok(Intercept {
+                        first: g.first,
+                        switch_time: t0 + g.switch_after,
+                        final_time: t,
+                        miss,
+                        certified_until: t,
+                        uncertified,
+                        evaluations,
+                    });
+                }
+            }
+            // Below min_step, keep taking certified steps while the bound still falls
+            // fast (a transversal approach converging to the entry); otherwise probe.
+            let converging = bound < 0.1 * previous_bound;
+            previous_bound = bound;
+            let step = if certified >= config.min_step || (converging && certified > 0.0) {
+                certified
+            } else {
+                config.min_step
+            };
             let next = (t + step).min(end);
             if step > certified {
                 uncertified += next - t;
