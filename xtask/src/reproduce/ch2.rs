@@ -477,7 +477,7 @@ fn well_posed(s: &mut Section) -> Result<()> {
         "total length of scan probes without a certificate",
         "s",
         hit.uncertified,
-        "every other final time before tf is certified free of intercepts",
+        "0 means every final time before tf is certified free of intercepts",
     );
     let (rows, kept) = readings_table(&plant, &target, horizon, THESIS_STEP)?;
     s.table(&READINGS_HEADER, rows);
