@@ -108,6 +108,8 @@ pub struct SampledTarget {
     piece_speed: Vec<f64>,
     /// Per piece, p'(t) = A s^2 + B s + C in the local coordinate s.
     piece_rates: Vec<[Vector2<f64>; 3]>,
+    /// Per piece, componentwise lower and upper bounds of p' over the piece.
+    piece_box: Vec<[Vector2<f64>; 2]>,
 }
 
 impl SampledTarget {
@@ -154,9 +156,11 @@ impl SampledTarget {
             finite("target sample", y[0])?;
             finite("target sample", y[1])?;
         }
-        let mut s = Self { times, states, rates, piece_speed: Vec::new(), piece_rates: Vec::new() };
+        let mut s =
+            Self { times, states, rates, piece_speed: Vec::new(), piece_rates: Vec::new(), piece_box: Vec::new() };
         s.piece_rates = (0..s.times.len() - 1).map(|k| s.piece_rate(k)).collect();
-        s.piece_speed = (0..s.times.len() - 1).map(|k| s.piece_bound(k)).collect();
+        s.piece_box = (0..s.times.len() - 1).map(|k| s.piece_range(k)).collect();
+        s.piece_speed = s.piece_box.iter().map(|[lo, hi]| lo.abs().sup(&hi.abs()).norm()).collect();
         Ok(s)
     }
 
@@ -176,6 +180,25 @@ impl SampledTarget {
         k.saturating_sub(1).min(self.times.len() - 2)
     }
 
+    /// min of lambda . p'(t) over the part of piece k inside [start, end].
+    fn partial_piece_minimum(&self, k: usize, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
+        let h = self.times[k + 1] - self.times[k];
+        let s0 = ((start - self.times[k]) / h).clamp(0.0, 1.0);
+        let s1 = ((end - self.times[k]) / h).clamp(0.0, 1.0);
+        let [a, b, c] = self.piece_rates[k];
+        // lambda . p'(s) = qa s^2 + qb s + qc on [s0, s1].
+        let (qa, qb, qc) = (lambda.dot(&a), lambda.dot(&b), lambda.dot(&c));
+        let q = |s: f64| (qa * s + qb) * s + qc;
+        let mut m = q(s0).min(q(s1));
+        if qa != 0.0 {
+            let v = -qb / (2.0 * qa);
+            if v > s0 && v < s1 {
+                m = m.min(q(v));
+            }
+        }
+        m
+    }
+
     /// The derivative of piece k in its local coordinate s in [0, 1]:
     /// p'(t) = A s^2 + B s + C (A = B = 0 for linear interpolation).
     fn piece_rate(&self, k: usize) -> [Vector2<f64>; 3] {
@@ -190,23 +213,26 @@ impl SampledTarget {
         }
     }
 
-    /// max |p'| over piece k: each component's derivative is a quadratic in the
-    /// local coordinate, maximized at the ends or at its vertex.
-    fn piece_bound(&self, k: usize) -> f64 {
+    /// Componentwise range of p' over piece k: each component is a quadratic in
+    /// the local coordinate, extreme at the ends or at its vertex.
+    fn piece_range(&self, k: usize) -> [Vector2<f64>; 2] {
         let [a, b, c] = self.piece_rates[k];
-        let mut sq = 0.0;
+        let mut lo = Vector2::zeros();
+        let mut hi = Vector2::zeros();
         for i in 0..2 {
             let q = |s: f64| (a[i] * s + b[i]) * s + c[i];
-            let mut m = q(0.0).abs().max(q(1.0).abs());
+            let (mut l, mut h) = (q(0.0).min(q(1.0)), q(0.0).max(q(1.0)));
             if a[i] != 0.0 {
                 let v = -b[i] / (2.0 * a[i]);
                 if (0.0..=1.0).contains(&v) {
-                    m = m.max(q(v).abs());
+                    l = l.min(q(v));
+                    h = h.max(q(v));
                 }
             }
-            sq += m * m;
+            lo[i] = l;
+            hi[i] = h;
         }
-        sq.sqrt()
+        [lo, hi]
     }
 }
 
@@ -237,22 +263,14 @@ impl Target for SampledTarget {
 
     fn rate_lower_bound(&self, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
         let (first, last) = (self.piece(start), self.piece(end));
-        let mut low = f64::INFINITY;
-        for k in first..=last {
-            let h = self.times[k + 1] - self.times[k];
-            let s0 = ((start - self.times[k]) / h).clamp(0.0, 1.0);
-            let s1 = ((end - self.times[k]) / h).clamp(0.0, 1.0);
-            let [a, b, c] = self.piece_rates[k];
-            // lambda . p'(s) = qa s^2 + qb s + qc on [s0, s1].
-            let (qa, qb, qc) = (lambda.dot(&a), lambda.dot(&b), lambda.dot(&c));
-            let q = |s: f64| (qa * s + qb) * s + qc;
-            let mut m = q(s0).min(q(s1));
-            if qa != 0.0 {
-                let v = -qb / (2.0 * qa);
-                if v > s0 && v < s1 {
-                    m = m.min(q(v));
-                }
-            }
+        // Exact on the partly covered end pieces; the precomputed box of p' on the
+        // pieces in between (a slightly looser bound, far cheaper).
+        let mut low = self.partial_piece_minimum(first, lambda, start, end);
+        if last != first {
+            low = low.min(self.partial_piece_minimum(last, lambda, start, end));
+        }
+        for [lo, hi] in &self.piece_box[(first + 1).min(last)..last] {
+            let m = (lambda[0] * lo[0]).min(lambda[0] * hi[0]) + (lambda[1] * lo[1]).min(lambda[1] * hi[1]);
             low = low.min(m);
         }
         low
@@ -313,6 +331,30 @@ mod tests {
         assert_relative_eq!(s.state(1.3), Vector2::new(1.3f64.powi(3), 1.3), epsilon = 1e-12);
         // |y'| = sqrt(9 t^4 + 1) <= its value at t = 2.
         assert_relative_eq!(s.speed_bound(0.0, 2.0), (9.0f64 * 16.0 + 1.0).sqrt(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn rate_lower_bound_is_a_lower_bound() {
+        let f = |t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[1] + 0.6 * (0.4 * t).cos());
+        let target = ode_target(f, 0.0, Vector2::new(2.0, 0.3), 0.1, 100).unwrap();
+        for k in 0..16 {
+            let theta = k as f64 * 0.4;
+            let lambda = Vector2::new(theta.cos(), theta.sin());
+            for (a, b) in [(0.03, 0.07), (1.23, 2.9), (0.0, 10.0), (4.05, 4.15)] {
+                let low = target.rate_lower_bound(&lambda, a, b);
+                let h = 1e-6;
+                let sampled = (0..=400)
+                    .map(|i| a + (b - a) * i as f64 / 400.0)
+                    .map(|t| {
+                        lambda.dot(&(target.state((t + h).min(10.0)) - target.state((t - h).max(0.0)))) / (2.0 * h)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(low <= sampled + 1e-6, "window ({a}, {b}): bound {low} above sampled {sampled}");
+                if b - a < 0.1 {
+                    assert!(low >= sampled - 1e-3, "single-piece bound should be tight: {low} vs {sampled}");
+                }
+            }
+        }
     }
 
     #[test]
