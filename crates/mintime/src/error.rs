@@ -47,15 +47,18 @@ pub enum Error {
         time_cap: f64,
     },
     /// The moving target cannot be intercepted within the search horizon.
-    #[error("no intercept within the horizon [{start}, {end}] s; closest certified distance {closest_distance}")]
+    #[error(
+        "no intercept within the horizon [{start}, {end}] s; smallest distance bound at the scanned times {closest_distance}"
+    )]
     NoIntercept {
         /// Start of the search (t0).
         start: f64,
         /// End of the search horizon.
         end: f64,
         /// The smallest lower bound on the distance from the target to the
-        /// attacker's reachable set seen during the scan (a lower bound on the miss
-        /// of any admissible control).
+        /// attacker's reachable set at the scanned final times (between them the
+        /// distance is only known to stay positive). For the thesis iteration:
+        /// the square root of the smallest P on its grid.
         closest_distance: f64,
     },
     /// The target function returned a non-finite state.

@@ -381,7 +381,7 @@ fn printed_example(s: &mut Section) -> Result<()> {
     };
     s.ours(
         "ch2.example.robust_closest_distance",
-        "robust solver on the printed target: no intercept in 20 s; smallest certified distance to the reachable set",
+        "robust solver on the printed target: no intercept in 20 s; smallest distance bound to the reachable set at the scanned times",
         "rad, rad/s (Euclidean)",
         closest,
         "NoIntercept: the target's rate 5 stays outside the attacker's band |x2| < 1",

@@ -43,6 +43,43 @@ proptest! {
     }
 
     #[test]
+    fn asymmetric_bounds_intercept_or_certified_miss(
+        b in 0.0..1.0f64, lo in -1.2..0.4f64, width in 0.3..1.5f64, y0 in 0.3..2.0f64, rate in 0.0..0.4f64,
+    ) {
+        // Bounds of either sign pattern (both positive included). Either an intercept with a
+        // tiny residual, or NoIntercept, in which case no one-switch schedule on a grid comes close.
+        let p = PitchPlant::new(1.0, b, lo, lo + width).unwrap();
+        let target = FnTarget::new(drifting(y0, rate), rate).unwrap();
+        let horizon = 8.0;
+        match p.earliest_intercept(0.0, &Vector2::zeros(), &target, &InterceptConfig::new(horizon).unwrap()) {
+            Ok(hit) => {
+                let end = p.one_switch(&Vector2::zeros(), hit.first, hit.switch_time, hit.final_time);
+                prop_assert!((end - drifting(y0, rate)(hit.final_time)).norm() < 1e-9);
+            }
+            Err(mintime::Error::NoIntercept { closest_distance, .. }) => {
+                let n = 160;
+                let h = horizon / n as f64;
+                let mut closest = f64::INFINITY;
+                for first in [Bang::Max, Bang::Min] {
+                    for k in 0..=n {
+                        let tf = h * k as f64;
+                        for i in 0..=k {
+                            let x = p.one_switch(&Vector2::zeros(), first, h * i as f64, tf);
+                            closest = closest.min((x - drifting(y0, rate)(tf)).norm());
+                        }
+                    }
+                }
+                // closest_distance bounds the distance at the scanned times only; between them the
+                // distance is only known to stay positive, so compare with the grid loosely: a grid
+                // schedule within 1e-6 would point at an intercept the scan skipped.
+                prop_assert!(closest_distance >= 0.0);
+                prop_assert!(closest > 1e-6, "a near intercept on the grid: {closest}");
+            }
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+    }
+
+    #[test]
     fn intercept_continuous_as_damping_vanishes(y0 in 0.5..3.0f64, rate in -0.3..0.3f64) {
         let target = FnTarget::new(drifting(y0, rate), rate.abs()).unwrap();
         let c = InterceptConfig::new(40.0).unwrap();
