@@ -17,6 +17,11 @@ fn cpu_seconds() -> f64 {
     (ticks(11) + ticks(12)) / 100.0
 }
 
+fn peak_rss() -> String {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status.lines().find(|l| l.starts_with("VmHWM")).map_or("unknown".into(), |l| l.trim().to_string())
+}
+
 fn measure(label: &str, steps: f64, f: impl FnOnce() -> f64) {
     let (wall, cpu) = (Instant::now(), cpu_seconds());
     let out = f();
@@ -83,5 +88,18 @@ fn main() -> Result<(), stochreg::Error> {
     measure("engine K=60, all threads", steps, || {
         simulate(std::slice::from_ref(&law), &config).map_or(f64::NAN, |t| t.loops[0].hits as f64)
     });
+    let laws: Vec<_> = chapter3::K_GRID
+        .iter()
+        .map(|&k| chapter3::propagator(&reg, k, Scheme::Rk4NoiseHeld(GainReading::Held)))
+        .collect::<Result<_, _>>()?;
+    let six = McConfig::new(1_000_000, 1, chapter3::target()?)?;
+    // Per sample-step of one law; the six laws share each sample's normals.
+    measure("six-K study (1e6 samples each), all threads", 6.0 * 3e7, || {
+        simulate(&laws, &six).map_or(f64::NAN, |t| t.loops[4].hits as f64)
+    });
+    measure("1e7 samples at K = 60, all threads", 3e8, || {
+        chapter3::benchmark_run(10_000_000, 1).map_or(f64::NAN, |t| t.loops[0].hits as f64)
+    });
+    println!("peak resident memory of the whole process: {}", peak_rss());
     Ok(())
 }

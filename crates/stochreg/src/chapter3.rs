@@ -82,3 +82,20 @@ pub fn benchmark_run(samples: u64, seed: u64) -> Result<Tally> {
     let law = propagator(&reg, 60.0, Scheme::Rk4NoiseHeld(crate::GainReading::Held))?;
     simulate(&[law], &McConfig::new(samples, seed, target()?)?)
 }
+
+/// The continuous-time probability of entering the target set at K: exact
+/// scheme on the 0.1 s grid refined `substeps` times, converged Riccati gains,
+/// Brownian-bridge correction between grid points, `samples` samples from
+/// `seed`, with its 95% normal interval. This is the Monte Carlo estimate a
+/// Kolmogorov-equation solver should agree with.
+///
+/// # Errors
+/// [`crate::Error::WeightNotPositive`], [`crate::Error::InvalidCount`] for zero
+/// substeps or samples, and the Riccati errors.
+pub fn continuous_probability(k: f64, substeps: usize, samples: u64, seed: u64) -> Result<crate::Interval> {
+    let fine = regulator(THESIS_STEP)?.refined(substeps)?;
+    let law = propagator_with(&fine, k, RiccatiMethod::CONVERGED, Scheme::Exact)?;
+    let tally = simulate(&[law], &McConfig::new(samples, seed, target()?)?.with_bridge(true))?;
+    let lt = &tally.loops[0];
+    crate::mean_interval(lt.bridge_sum, lt.bridge_sumsq, tally.samples, 0.95)
+}

@@ -135,3 +135,15 @@ fn kept_sigmas_agree_with_counts() {
     // sigma_i is at most sigma at t0 = |x0| / r = sqrt(2) / 0.1.
     assert!(lt.sigmas.iter().all(|s| *s <= 2f64.sqrt() / 0.1 + 1e-12));
 }
+
+#[test]
+fn continuous_probability_exceeds_the_grid_probability() {
+    // Entries between grid points only add to the grid count.
+    let cont = chapter3::continuous_probability(60.0, 2, 20_000, 4).unwrap();
+    let reg = chapter3::regulator(0.1).unwrap();
+    let law = chapter3::propagator(&reg, 60.0, Scheme::Exact).unwrap();
+    let tally = simulate(&[law], &McConfig::new(20_000, 4, chapter3::target().unwrap()).unwrap()).unwrap();
+    let grid = wilson(tally.loops[0].hits, tally.samples, 0.95).unwrap();
+    assert!(cont.lower > grid.upper, "continuous {cont:?} vs grid {grid:?}");
+    assert!(cont.half_width() < 0.01);
+}
