@@ -107,6 +107,9 @@ pub enum Error {
     /// An error from the `mintime` crate.
     #[error(transparent)]
     Mintime(#[from] mintime::Error),
+    /// An error from the `stochreg` crate.
+    #[error(transparent)]
+    Stochreg(#[from] stochreg::Error),
 }
 
 /// `Result` with this crate's [`Error`] as the default error.

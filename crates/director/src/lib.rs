@@ -12,7 +12,9 @@
 //!   the two naive pilots of Figure 2's argument (line-of-sight angle only;
 //!   angle and rate) and a tracker on the whole estimate; [`MinTimePilot`]
 //!   intercepts the predicted trajectory in minimum time (Chapter II, through
-//!   `mintime`), replanned at a decision rate.
+//!   `mintime`), replanned at a decision rate; [`RegulatorPilot`] flies the
+//!   stochastic regulator's Riccati control u_K (Chapter III, through
+//!   `stochreg`) on the pointing error.
 //! - [`Neuromuscular`]: reaction delay, motor noise, neuromotor lag, an
 //!   optional second-order filter and the plant's input limits, with the
 //!   defaults of Kleinman, Baron and Levison's optimal-control model.
@@ -75,6 +77,7 @@ pub use neuromuscular::{InputLimits, Neuromuscular, NeuromuscularConfig, Neuromu
 pub use noise::NoiseRatio;
 pub use plant::{F8PitchPlant, PitchPlant, Plant};
 pub use selector::{
-    LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains, Selector, SelectorInput,
+    HorizonReading, LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains, RegulatorPilot,
+    RegulatorSettings, Selector, SelectorInput,
 };
 pub use target::{Manoeuvre, Target};

@@ -38,13 +38,18 @@ use crate::estimator::{EstimatorConfig, EstimatorSettings, TargetModel};
 use crate::metrics::Outcome;
 use crate::neuromuscular::{InputLimits, NeuromuscularConfig, NeuromuscularSettings, SecondOrderFilter};
 use crate::plant::{F8PitchPlant, PitchPlant, Plant};
-use crate::selector::{LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains};
+use crate::selector::{
+    HorizonReading, LinearLaw, LinearPilot, MinTimePilot, MinTimeSettings, Pilot, PursuitGains, RegulatorPilot,
+    RegulatorSettings,
+};
 use crate::target::{Manoeuvre, Target};
 
 /// The plant kinds a scenario may name.
 pub const PLANT_KINDS: &[&str] = &["pitch", "f8"];
 /// The pilot kinds a scenario may name.
-pub const PILOT_KINDS: &[&str] = &["angle", "angle_rate", "full_estimate", "min_time"];
+pub const PILOT_KINDS: &[&str] = &["angle", "angle_rate", "full_estimate", "min_time", "regulator"];
+/// The regulator horizon readings a scenario may name.
+pub const HORIZON_KINDS: &[&str] = &["receding", "shrinking"];
 /// The target kinds a scenario may name.
 pub const TARGET_KINDS: &[&str] = &["angular", "planar"];
 /// The manoeuvres a scenario may name.
@@ -178,6 +183,11 @@ struct RawPilot {
     search_horizon: Option<f64>,
     capture_time: Option<f64>,
     release_error: Option<f64>,
+    weight_k: Option<f64>,
+    horizon: Option<f64>,
+    step: Option<f64>,
+    horizon_reading: Option<String>,
+    feedforward: Option<bool>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -403,6 +413,24 @@ fn build_pilot(p: &RawPilot, model: lti::PitchModel, limits: InputLimits) -> Res
         "angle" => LinearLaw::AngleOnly,
         "angle_rate" => LinearLaw::AngleRate,
         "full_estimate" => LinearLaw::FullEstimate,
+        "regulator" => {
+            let d = RegulatorSettings::default();
+            let reading = match p.horizon_reading.as_deref() {
+                None => d.reading,
+                Some(r) => match kind(r, "pilot.horizon_reading", HORIZON_KINDS)? {
+                    "shrinking" => HorizonReading::Shrinking,
+                    _ => HorizonReading::Receding,
+                },
+            };
+            let settings = RegulatorSettings {
+                weight_k: p.weight_k.unwrap_or(d.weight_k),
+                horizon: p.horizon.unwrap_or(d.horizon),
+                step: p.step.unwrap_or(d.step),
+                reading,
+                feedforward: p.feedforward.unwrap_or(d.feedforward),
+            };
+            return Ok(Pilot::Regulator(RegulatorPilot::new(settings, model)?));
+        }
         _ => {
             let d = MinTimeSettings::default();
             let settings = MinTimeSettings {

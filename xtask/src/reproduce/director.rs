@@ -4,7 +4,7 @@ use anyhow::Result;
 use director::{
     Engagement, EngagementSettings, EstimatorConfig, EstimatorSettings, InputLimits, LinearLaw, LinearPilot, Manoeuvre,
     MinTimePilot, MinTimeSettings, MonteCarlo, NeuromuscularConfig, NeuromuscularSettings, Outcome, Pilot, PitchPlant,
-    PursuitGains, Selector, Target,
+    PursuitGains, RegulatorPilot, RegulatorSettings, Selector, Target,
 };
 use plotters::prelude::SeriesLabelPosition;
 
@@ -37,6 +37,7 @@ fn pilots() -> Result<Vec<(&'static str, Pilot)>> {
         ("LOS angle + rate", Pilot::Linear(LinearPilot::new(LinearLaw::AngleRate, m, g))),
         ("whole estimate, linear", Pilot::Linear(LinearPilot::new(LinearLaw::FullEstimate, m, g))),
         ("director (min-time)", Pilot::MinTime(MinTimePilot::new(MinTimeSettings::default(), m, -TORQUE, TORQUE)?)),
+        ("stochastic regulator u_K", Pilot::Regulator(RegulatorPilot::new(RegulatorSettings::default(), m)?)),
     ])
 }
 
@@ -69,12 +70,13 @@ fn engagement(
     Ok(Engagement::new(settings, plant, target, estimator, NeuromuscularConfig::new(hand)?)?)
 }
 
-/// The largest error magnitude after the error first entered the tolerance (deg), if it did.
-fn overshoot(o: &Outcome, tolerance: f64) -> Option<f64> {
+/// The overshoot (deg): after the largest error excursion, the largest error of the opposite sign.
+fn overshoot(o: &Outcome) -> Option<f64> {
     let tr = o.trace.as_ref()?;
     let errors: Vec<f64> = tr.target_angle.iter().zip(&tr.own_angle).map(|(p, h)| p - h).collect();
-    let first = errors.iter().position(|e| e.abs() <= tolerance)?;
-    Some(errors[first..].iter().fold(0.0f64, |m, e| m.max(e.abs())).to_degrees())
+    let (peak, _) = errors.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    let sign = errors[peak].signum();
+    Some(errors[peak..].iter().fold(0.0f64, |m, e| m.max(-sign * e)).to_degrees())
 }
 
 fn acquisition_text(o: &Outcome) -> String {
@@ -109,7 +111,11 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
          rate (theta'' = w^2 e + 2 zeta w e'), the linear law on the whole estimate (adds the estimated LOS \
          acceleration), all with w = 2 rad/s, zeta = 0.7, and the director: one-switch minimum-time intercept of \
          the predicted trajectory (`mintime`'s certified earliest intercept), replanned every 0.1 s, handing over to \
-         the linear law for the last 0.5 s of a plan (the capture, which the thesis leaves open).",
+         the linear law for the last 0.5 s of a plan (the capture, which the thesis leaves open); and the stochastic \
+         regulator of Chapter III: u_K = u_ff - V^-1 B' R x / K on the pointing error x, R from `stochreg`'s \
+         Riccati solution over Chapter III's 3 s horizon with a-tilde^-1 = I, read as a receding horizon, \
+         K = 1/16 (our choice: for J = B = 1 a regulated loop near the linear pilots' 2 rad/s), u_ff the torque \
+         that follows the predicted target.",
     );
     let pilots = pilots()?;
     let bar = ctx.progress(pilots.len() as u64, "director: Figure 2");
@@ -135,10 +141,12 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
             if o.intercepted() { 1.0 } else { 0.0 },
             "",
         );
-        if let Some(v) = overshoot(&o, clean.settings().tolerance) {
+        if let Some(v) = overshoot(&o) {
             s.ours(
                 &format!("director.fig2.{key}.overshoot"),
-                &format!("{label}: largest error after first entering the tolerance, noise-free"),
+                &format!(
+                    "{label}: overshoot (largest error of the other sign after the largest excursion), noise-free"
+                ),
                 "deg",
                 v,
                 "",
@@ -164,7 +172,7 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
             (*label).to_string(),
             o.turn.name().into(),
             acquisition_text(&o),
-            overshoot(&o, clean.settings().tolerance).map_or_else(|| "-".into(), fmt_num),
+            overshoot(&o).map_or_else(|| "-".into(), fmt_num),
             o.rms_error_after_acquisition.map_or_else(|| "-".into(), |e| fmt_num(e.to_degrees())),
             fmt_num(o.control_energy),
             interval_text(&mc),
@@ -208,8 +216,10 @@ fn angular(ctx: &Context, s: &mut Section) -> Result<()> {
          0.3 rad/s the attacker can turn, so their paths coincide and the error grows to about -16 degrees whatever \
          they plan. The difference is the capture: the director's bang-bang plan is made on the aircraft model \
          alone, without the 0.1 s neuromotor lag, so its last switch acts late and it overshoots the target by more \
-         than the linear law does (the overshoot column), and under noise the bang-bang arcs amplify the estimator's \
-         errors. In the thesis's Chapter II reading the target moves in line-of-sight angle directly, and a \
+         than the linear law does (the overshoot column). Under noise the director acquires least often of the \
+         right-turning pilots and the regulator, whose smooth linear correction never overshoots, most often; that \
+         the bang-bang arcs amplify the estimator's errors is our hypothesis for the director's loss, not something \
+         measured here. In the thesis's Chapter II reading the target moves in line-of-sight angle directly, and a \
          constant angular acceleration is exactly what the estimator models. The same pilots against \
          phi(0) = 0.1 rad (left), phi'(0) = -0.25 rad/s (moving right), phi'' = +0.08 rad/s^2 (the crossing \
          slows), 6 s:",
@@ -348,6 +358,7 @@ fn f8_pitch(ctx: &Context, s: &mut Section) -> Result<()> {
         ("LOS angle + rate", Pilot::Linear(LinearPilot::new(LinearLaw::AngleRate, m, g))),
         ("whole estimate, linear", Pilot::Linear(LinearPilot::new(LinearLaw::FullEstimate, m, g))),
         ("director (min-time)", Pilot::MinTime(MinTimePilot::new(MinTimeSettings::default(), m, -bound, bound)?)),
+        ("stochastic regulator u_K", Pilot::Regulator(RegulatorPilot::new(RegulatorSettings::default(), m)?)),
     ];
     let bar = ctx.progress(pilots.len() as u64, "director: F-8 pitch channel");
     let mut rows = Vec::new();

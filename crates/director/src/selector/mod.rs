@@ -7,9 +7,11 @@
 
 mod linear;
 mod min_time;
+mod regulator;
 
 pub use linear::{LinearLaw, LinearPilot, PursuitGains};
 pub use min_time::{MinTimePilot, MinTimeSettings};
+pub use regulator::{HorizonReading, RegulatorPilot, RegulatorSettings};
 
 use crate::estimator::Prediction;
 use crate::neuromuscular::InputLimits;
@@ -64,6 +66,8 @@ pub enum Pilot {
     Linear(LinearPilot),
     /// The minimum-time director.
     MinTime(MinTimePilot),
+    /// The stochastic-regulator pilot.
+    Regulator(RegulatorPilot),
 }
 
 impl Selector for Pilot {
@@ -71,6 +75,7 @@ impl Selector for Pilot {
         match self {
             Pilot::Linear(p) => p.name(),
             Pilot::MinTime(p) => p.name(),
+            Pilot::Regulator(p) => p.name(),
         }
     }
 
@@ -78,6 +83,7 @@ impl Selector for Pilot {
         match self {
             Pilot::Linear(p) => p.command(input),
             Pilot::MinTime(p) => p.command(input),
+            Pilot::Regulator(p) => p.command(input),
         }
     }
 
@@ -85,6 +91,7 @@ impl Selector for Pilot {
         match self {
             Pilot::Linear(p) => p.needs_trajectory(time),
             Pilot::MinTime(p) => p.needs_trajectory(time),
+            Pilot::Regulator(p) => p.needs_trajectory(time),
         }
     }
 }
