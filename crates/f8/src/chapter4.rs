@@ -2,9 +2,10 @@
 //! an x-plane target point, and the multi-switch minimum-time solution with
 //! both inputs, all on `mintime`'s switching-time optimizer.
 
-use mintime::{InputChannel, SwitchConfig, SwitchingProblem};
+use mintime::{InputChannel, SwitchConfig, SwitchingProblem, TerminalTarget};
+use nalgebra::SVector;
 
-use crate::earth::{EARTH_STATES, xplane_problem};
+use crate::earth::{EARTH_STATES, earth_problem, xplane_output, xplane_problem};
 use crate::flight::Schedule;
 use crate::model::{F8Model, Input};
 use crate::phase_plane::PhasePoint;
@@ -109,6 +110,34 @@ pub enum PulseFreedom {
     FixedInterceptTime,
 }
 
+/// How the x-plane target moves: the chapter's "target traveling at 310 feet
+/// per second at a distance of 2,600 feet" read two ways.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TargetMotion {
+    /// A fixed point (x*, vx*) of the x-plane, which the attacker must pass
+    /// through (the phase-plane reading of Figure 13).
+    Fixed,
+    /// A target aircraft flying at the constant velocity vx* and at x* at
+    /// time `at_time`: x_T(t) = x* + vx* (t - at_time); the attacker must match
+    /// its position and velocity (the Chapter II reading of an intercept).
+    ConstantVelocity {
+        /// The time (s) at which the target is at x*.
+        at_time: f64,
+    },
+}
+
+impl TargetMotion {
+    /// The target's x-plane point at time `t`.
+    pub fn at(&self, point: PhasePoint, t: f64) -> PhasePoint {
+        match self {
+            TargetMotion::Fixed => point,
+            TargetMotion::ConstantVelocity { at_time } => {
+                PhasePoint { x: point.x + point.vx * (t - at_time), vx: point.vx }
+            }
+        }
+    }
+}
+
 /// Chapter IV's one-switch schedule that reaches `target`: u2 = +limit for
 /// the first `THESIS_PULSE` s, zero until a switch time t1, -limit until t2,
 /// zero until the intercept time tf. `mintime`'s Levenberg-Marquardt solves
@@ -122,6 +151,7 @@ pub enum PulseFreedom {
 pub fn pulse_intercept(
     model: &F8Model,
     target: PhasePoint,
+    motion: TargetMotion,
     freedom: PulseFreedom,
     final_time: f64,
     config: &SwitchConfig,
@@ -134,7 +164,19 @@ pub fn pulse_intercept(
         u2 = u2.freeze(2)?;
     }
     let channels = [InputChannel::with_levels(-r, r, vec![0.0])?, u2];
-    let problem = xplane_problem(model, target, channels, max_step)?;
+    let problem = match motion {
+        TargetMotion::Fixed => xplane_problem(model, target, channels, max_step)?,
+        TargetMotion::ConstantVelocity { at_time } => {
+            if !at_time.is_finite() {
+                return Err(Error::InvalidTime { what: "target time", value: at_time, requirement: "finite" });
+            }
+            let moving = TerminalTarget::moving(move |t| {
+                let p = motion.at(target, t);
+                SVector::<f64, 2>::new(p.x, p.vx)
+            });
+            earth_problem(model, xplane_output(), moving, channels, max_step)?
+        }
+    };
     let start = mintime::Schedule::new(
         [vec![], vec![THESIS_PULSE, THESIS_SWITCH_TIME - THESIS_PULSE, THESIS_PULSE]],
         final_time,

@@ -12,6 +12,9 @@ pub enum Error {
     /// An error of the `mintime` crate (switching-time optimization).
     #[error(transparent)]
     Mintime(#[from] mintime::Error),
+    /// An error of the `stochreg` crate (Riccati class, Monte Carlo).
+    #[error(transparent)]
+    Stochreg(#[from] stochreg::Error),
     /// The switching-time optimizer could not bring the attacker to the
     /// target point: the best residual it reached is reported.
     #[error("target (x = {target_x} ft, vx = {target_vx} ft/s) not reached at t = {final_time} s: residual {residual}")]

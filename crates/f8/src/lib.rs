@@ -35,6 +35,7 @@ pub mod kinematics;
 mod model;
 pub mod phase_plane;
 pub mod readings;
+pub mod stochastic;
 
 pub use error::{Error, Result};
 pub use flight::{Flight, Sample, Schedule, fly, fly_feedback, fly_from, track};

@@ -4,7 +4,7 @@ use anyhow::{Context as _, Result, anyhow};
 use plotters::prelude::*;
 
 use f8::chapter4::{
-    PulseFreedom, THESIS_INTERCEPT_TIME, THESIS_PULSE, THESIS_SWITCH_TIME, THESIS_TARGET, minimum_time,
+    PulseFreedom, THESIS_INTERCEPT_TIME, THESIS_PULSE, THESIS_SWITCH_TIME, THESIS_TARGET, TargetMotion, minimum_time,
     pulse_intercept, thesis_schedule,
 };
 use f8::phase_plane::{ReachableRegion, RegionConfig};
@@ -50,6 +50,8 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     figure_13(&mut s, &model)?;
     bar.inc(1);
     minimum_time_section(&mut s, &model)?;
+    bar.inc(1);
+    stochastic_section(&mut s)?;
     bar.inc(1);
     engagement_3d(&mut s)?;
     bar.inc(1);
@@ -286,8 +288,15 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
         ),
     );
     // The chapter's class: both pulses 0.5 s, t1 and tf free.
-    let chapter_class =
-        pulse_intercept(model, THESIS_TARGET, PulseFreedom::ChapterPulses, THESIS_INTERCEPT_TIME, &config, STEP);
+    let chapter_class = pulse_intercept(
+        model,
+        THESIS_TARGET,
+        TargetMotion::Fixed,
+        PulseFreedom::ChapterPulses,
+        THESIS_INTERCEPT_TIME,
+        &config,
+        STEP,
+    );
     let mut series = vec![Series::line("chapter's schedule (switch 2.9 s)", path(&flight), 0)];
     let mut inputs_series = vec![Series::line("chapter's u2", input_path(&thesis_schedule(model), 1, 1.0), 0)];
     match &chapter_class {
@@ -343,8 +352,15 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
         Err(e) => return Err(anyhow!("{e}")),
     }
     // The chapter's intercept time kept: t1 and the end of the second pulse free.
-    let fixed =
-        pulse_intercept(model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, THESIS_INTERCEPT_TIME, &config, STEP)?;
+    let fixed = pulse_intercept(
+        model,
+        THESIS_TARGET,
+        TargetMotion::Fixed,
+        PulseFreedom::FixedInterceptTime,
+        THESIS_INTERCEPT_TIME,
+        &config,
+        STEP,
+    )?;
     let f1 = fixed.switch_times[1].get(1).copied().context("no switch time")?;
     let f2 = fixed.switch_times[1].get(2).copied().context("no pulse end")?;
     s.ours(
@@ -421,7 +437,15 @@ fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
         // The target is recomputed with the optimizer's step so that the
         // chapter's schedule meets it to round-off.
         let target = xplane(&fly(&m, &thesis_schedule(&m), HORIZON, OPT_STEP)?, THESIS_INTERCEPT_TIME);
-        let one = pulse_intercept(&m, target, PulseFreedom::ChapterPulses, THESIS_INTERCEPT_TIME, &config, OPT_STEP)?;
+        let one = pulse_intercept(
+            &m,
+            target,
+            TargetMotion::Fixed,
+            PulseFreedom::ChapterPulses,
+            THESIS_INTERCEPT_TIME,
+            &config,
+            OPT_STEP,
+        )?;
         let mut runs = Vec::new();
         for f in &roll_starts {
             runs.push(minimum_time(&m, target, &one, 5, &[*f], &config, OPT_STEP)?);
@@ -598,6 +622,237 @@ fn engagement_3d(s: &mut Section) -> Result<()> {
             plot::lines(&lp)?,
         );
     }
+    Ok(())
+}
+
+/// Samples of the Monte Carlo estimates of Figure 14.
+const MC_SAMPLES: u64 = 4000;
+/// Its seed.
+const MC_SEED: u64 = 14;
+/// The Riccati weights K compared with the deterministic schedule.
+const K_GRID: [f64; 6] = [1e-2, 1.0, 1e2, 1e3, 1e4, 1e5];
+
+/// Figure 14 and Eq. 4.2: probability of entering the target manifold under
+/// random disturbances, deterministic bang-bang against the Riccati class.
+fn stochastic_section(s: &mut Section) -> Result<()> {
+    use f8::stochastic::{StochasticConfig, covariances, manifold_distance, open_loop, regulator};
+    use stochreg::{ControlSchedule, McConfig, Metric, Propagator, RiccatiMethod, Scheme, Target};
+    let model = F8Model::thesis("whole,deg,rad/s,level".parse().map_err(|e| anyhow!("{e}"))?);
+    let (a_ft, b_fps, gust, horizon, dt) = (100.0, 50.0, 100.0, 5.0, 0.02);
+    s.text(format!(
+        "**Figure 14 and Eq. 4.2: does the deterministic control do as well under noise?** The x-plane of Eq. 4.1 \
+         (reading `whole,deg,rad/s,level`, so that vx = V and the x-plane is exactly linear; u1 = 0) is written \
+         relative to the target, (e_x, e_v) = (x - x_T, V - vx_T), with the pitch states and a constant state \
+         (`f8::stochastic`). Disturbance (our choice; the thesis states none): white noise on the velocity \
+         equation, an along-track gust acceleration of intensity {gust} ft^2/s^3. Target manifold (our choice): the ellipse \
+         (e_x / {a_ft} ft)^2 + (e_v / {b_fps} ft/s)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2), r = 1, rho0 = 1). \
+         Horizon {horizon} s, step {dt} s, exact (Van Loan) discretization, entry counted on the grid, \
+         {MC_SAMPLES} samples (seed {MC_SEED}) on common random numbers for every law, 95% Wilson intervals and \
+         Newcombe intervals for the paired differences. The deterministic control is the chapter-class \
+         schedule (0.5 s pulses, t1 and tf from mintime) that meets the target exactly without noise; the \
+         Riccati controls are u_K of Eq. 3.6 with U = 1, K over {K_GRID:?}, unconstrained (stochreg's engine \
+         is linear), so their noise-free peak |u2| is shown against the 0.05 rad/s limit. Two readings of the \
+         target: the fixed x-plane point (2,600 ft, 310 ft/s), and a target aircraft flying at 310 ft/s that \
+         is at 2,600 ft at 4.5 s. Eq. 4.2 itself (the state-plus-time cost over bang-bang controls) has no \
+         solver in mintime or stochreg; its K -> infinity member is the minimum-time deterministic control, \
+         the one evaluated here.",
+    ));
+    let config_mintime = switch_config()?;
+    let mc = McConfig::new(MC_SAMPLES, MC_SEED, Target::new(1.0, 1.0, Metric::Distance)?)?;
+    let mut prob_series = Vec::new();
+    let mut fig14 = Vec::new();
+    let mut summary = Vec::new();
+    let mut admissible_never_better = true;
+    for (tag, label, motion, color) in [
+        ("fixed", "fixed point", TargetMotion::Fixed, 0),
+        ("moving", "moving target", TargetMotion::ConstantVelocity { at_time: THESIS_INTERCEPT_TIME }, 2),
+    ] {
+        let det = pulse_intercept(
+            &model,
+            THESIS_TARGET,
+            motion,
+            PulseFreedom::ChapterPulses,
+            THESIS_INTERCEPT_TIME,
+            &config_mintime,
+            STEP,
+        )?;
+        let config = StochasticConfig::new(THESIS_TARGET, motion, a_ft, b_fps, gust, horizon, dt)?;
+        let reg = regulator(&model, &config)?;
+        let grid = config.grid()?;
+        let mut laws = vec![Propagator::new(&reg, &open_loop(&det.schedule, &grid)?, Scheme::Exact)?];
+        let mut peaks = Vec::new();
+        for k in K_GRID {
+            let sol = stochreg::solve_riccati(&reg, k, RiccatiMethod::CONVERGED)?;
+            let schedule = ControlSchedule::riccati(&reg, &sol);
+            let law = Propagator::new(&reg, &schedule, Scheme::Exact)?;
+            let mean = law.mean_trajectory();
+            peaks.push(mean.iter().enumerate().map(|(i, x)| schedule.control(i, x)[0].abs()).fold(0.0, f64::max));
+            laws.push(law);
+        }
+        let tally = stochreg::simulate(&laws, &mc)?;
+        let n = tally.samples;
+        let count = laws.len();
+        let det_p = stochreg::wilson(tally.loops[0].hits, n, 0.95)?;
+        s.ours(
+            &format!("ch4.fig14.{tag}.deterministic_probability"),
+            &format!("P(enter manifold), deterministic schedule, {label}"),
+            "1",
+            det_p.estimate,
+            &format!(
+                "95% interval [{:.3}, {:.3}]; switch t1 = {:.3} s, noise-free intercept at {:.3} s.",
+                det_p.lower, det_p.upper, det.switch_times[1][1], det.final_time
+            ),
+        );
+        let mut rows = Vec::new();
+        let (mut better, mut better_admissible, mut worse, mut worse_admissible) = (0, 0, 0, 0);
+        let mut points = vec![];
+        for (i, k) in K_GRID.iter().enumerate() {
+            let j = i + 1;
+            let p = stochreg::wilson(tally.loops[j].hits, n, 0.95)?;
+            let both = tally.both_hits[j * count];
+            let diff =
+                stochreg::paired_difference(both, tally.loops[j].hits - both, tally.loops[0].hits - both, n, 0.95)?;
+            let admissible = peaks[i] <= model.limits().alpha_rate();
+            if diff.lower > 0.0 {
+                better += 1;
+                better_admissible += usize::from(admissible);
+            }
+            if diff.upper < 0.0 {
+                worse += 1;
+                worse_admissible += usize::from(admissible);
+            }
+            points.push((k.log10(), p.estimate));
+            rows.push(vec![
+                label.to_string(),
+                format!("{k:e}"),
+                format!("{:.4}", peaks[i]),
+                if admissible { "yes".into() } else { "no".into() },
+                format!("{:.3} [{:.3}, {:.3}]", p.estimate, p.lower, p.upper),
+                format!("{:+.3} [{:+.3}, {:+.3}]", diff.estimate, diff.lower, diff.upper),
+            ]);
+        }
+        s.table(
+            &[
+                "target",
+                "K",
+                "noise-free peak |u2| (rad/s)",
+                "within 0.05 rad/s",
+                "P(enter), 95% interval",
+                "P_K - P_deterministic, 95% interval",
+            ],
+            rows,
+        );
+        s.ours(
+            &format!("ch4.fig14.{tag}.riccati_better_count"),
+            &format!("K values whose Riccati control enters significantly more often, {label}"),
+            "count",
+            better as f64,
+            &format!(
+                "Of {} K; {better_admissible} of them with admissible noise-free controls (|u2| <= 0.05 rad/s). \
+                 The chapter's conclusion (the deterministic control is as good) fails wherever this counts.",
+                K_GRID.len()
+            ),
+        );
+        admissible_never_better &= better_admissible == 0;
+        let cov = covariances(&laws[0]);
+        let at = ((THESIS_INTERCEPT_TIME / dt).round() as usize).min(cov.len() - 1);
+        summary.push(format!(
+            "{label}: deterministic P = {:.3} (gust spread at 4.5 s under it: {:.0} ft, {:.0} ft/s); Riccati \
+             controls significantly better for {better} of {} K, {better_admissible} of them admissible; \
+             significantly worse for {worse} ({worse_admissible} admissible)",
+            det_p.estimate,
+            cov[at][(0, 0)].sqrt(),
+            cov[at][(1, 1)].sqrt(),
+            K_GRID.len()
+        ));
+        prob_series.push(Series::line(&format!("Riccati u_K, {label}"), points, color));
+        prob_series.push(Series::dashed(
+            &format!("deterministic, {label} ({:.3})", det_p.estimate),
+            vec![(K_GRID[0].log10(), det_p.estimate), (K_GRID[K_GRID.len() - 1].log10(), det_p.estimate)],
+            color,
+        ));
+        if motion == TargetMotion::Fixed {
+            // Figure 14: the deterministic mean path in the relative plane, its
+            // 2-sigma spread at closest approach, the manifold, and two Riccati paths.
+            let mean = laws[0].mean_trajectory();
+            let cov = covariances(&laws[0]);
+            let (closest, _) = mean
+                .iter()
+                .enumerate()
+                .map(|(i, x)| (i, manifold_distance(&config, x)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .context("empty trajectory")?;
+            let (sx, sv) = (cov[closest][(0, 0)].sqrt(), cov[closest][(1, 1)].sqrt());
+            let rho = cov[closest][(0, 1)] / (sx * sv);
+            let ellipse = |ax: f64, bv: f64, cx: f64, cv: f64, r: f64| -> Vec<(f64, f64)> {
+                (0..=100)
+                    .map(|i| {
+                        let t = std::f64::consts::TAU * i as f64 / 100.0;
+                        // Correlated ellipse of the 2-sigma level: x = ax cos, v = bv (r cos + sqrt(1 - r^2) sin).
+                        (cx + ax * t.cos(), cv + bv * (r * t.cos() + (1.0 - r * r).max(0.0).sqrt() * t.sin()))
+                    })
+                    .collect()
+            };
+            fig14.push(Series::line("deterministic (mean path)", mean.iter().map(|x| (x[0], x[1])).collect(), 7));
+            for (idx, color) in [(1usize, 1usize), (4, 3)] {
+                let m = laws[idx].mean_trajectory();
+                fig14.push(Series::dashed(
+                    &format!("Riccati K = {:e} (mean path)", K_GRID[idx - 1]),
+                    m.iter().map(|x| (x[0], x[1])).collect(),
+                    color,
+                ));
+            }
+            fig14.push(Series::line("target manifold", ellipse(a_ft, b_fps, 0.0, 0.0, 0.0), 2));
+            fig14.push(Series::dashed(
+                &format!("2-sigma spread at {:.2} s", closest as f64 * dt),
+                ellipse(2.0 * sx, 2.0 * sv, mean[closest][0], mean[closest][1], rho),
+                4,
+            ));
+        }
+    }
+    s.text(format!(
+        "**The chapter's conclusion tested.** {}. {} The Riccati class trades the distance to the target \
+         against control energy rather than aiming at the manifold. These are statements about our choice of \
+         noise, manifold and horizon, which the thesis does not give.",
+        summary.join("; "),
+        if admissible_never_better {
+            "No admissible Riccati control (noise-free peak |u2| <= 0.05 rad/s) enters significantly more often \
+             than the deterministic minimum-time schedule, in either reading: this supports the chapter's \
+             conclusion; only gains whose command exceeds the limit many times over beat it."
+        } else {
+            "Some admissible Riccati control enters significantly more often than the deterministic schedule: \
+             the chapter's conclusion fails there."
+        }
+    ));
+    let mut lp = plot::LinePlot::new("Probability of entering the target manifold", "log10 K", "P(enter)");
+    lp.series = prob_series;
+    lp.y_range = Some((-0.02, 1.02));
+    lp.legend = SeriesLabelPosition::LowerRight;
+    s.figure(
+        "ch4-fig14-probability",
+        &format!(
+            "Probability of entering the target manifold (ellipse {a_ft} ft by {b_fps} ft/s) within {horizon} s \
+             under a gust of intensity {gust} ft^2/s^3: the Riccati controls u_K against K (solid) and the \
+             deterministic chapter-class schedule (dashed), for the fixed-point and the moving-target \
+             readings; {MC_SAMPLES} common-random-number samples (95% intervals in the tables)."
+        ),
+        plot::lines(&lp)?,
+    );
+    let mut lp = plot::LinePlot::new(
+        "Figure 14: the stochastic minimum-time trajectory",
+        "e_x = x - 2600 (ft)",
+        "e_v = vx - 310 (ft/s)",
+    );
+    lp.series = fig14;
+    lp.x_range = Some((-2700.0, 300.0));
+    lp.legend = SeriesLabelPosition::UpperRight;
+    s.figure(
+        "fig14",
+        "Figure 14. The target-relative x-plane (fixed-point reading): the deterministic minimum-time \
+         (chapter-class) mean path (heavy), its 2-sigma spread under the gust where it passes closest to the \
+         target point, the target manifold about z, and the mean paths of two Riccati controls.",
+        plot::lines(&lp)?,
+    );
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! The Chapter IV scenarios: mintime's switch times, the reachable region, typed failures.
 
 use approx::assert_relative_eq;
-use f8::chapter4::{PulseFreedom, THESIS_TARGET, minimum_time, pulse_intercept, thesis_schedule};
+use f8::chapter4::{PulseFreedom, THESIS_TARGET, TargetMotion, minimum_time, pulse_intercept, thesis_schedule};
 use f8::phase_plane::{ReachableRegion, RegionConfig};
 use f8::{Error, F8Model, PhasePoint, Readings, fly};
 
@@ -16,8 +16,16 @@ fn config() -> mintime::SwitchConfig {
 #[test]
 fn mintime_switch_times_reach_the_point_when_flown() {
     let model = report_model();
-    let solved =
-        pulse_intercept(&model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, 4.5, &config(), 0.05).unwrap();
+    let solved = pulse_intercept(
+        &model,
+        THESIS_TARGET,
+        TargetMotion::Fixed,
+        PulseFreedom::FixedInterceptTime,
+        4.5,
+        &config(),
+        0.05,
+    )
+    .unwrap();
     assert!(solved.residual < 1e-6);
     // An independent check: fly the returned schedule with f8's own integrator.
     let flight = fly(&model, &solved.schedule, 4.5, 0.05).unwrap();
@@ -33,7 +41,8 @@ fn the_chapter_schedule_is_its_own_solution_and_multi_switch_is_no_later() {
     let model = report_model();
     let flight = fly(&model, &thesis_schedule(&model), 4.5, 0.05).unwrap();
     let reached = PhasePoint { x: flight.last().position[0], vx: flight.last().velocity[0] };
-    let one = pulse_intercept(&model, reached, PulseFreedom::ChapterPulses, 4.4, &config(), 0.05).unwrap();
+    let one = pulse_intercept(&model, reached, TargetMotion::Fixed, PulseFreedom::ChapterPulses, 4.4, &config(), 0.05)
+        .unwrap();
     // Started 0.1 s early, the chapter-class solve recovers t1 = 2.9 s and tf = 4.5 s.
     assert_relative_eq!(one.switch_times[1][1], 2.9, epsilon = 1e-5);
     assert_relative_eq!(one.final_time, 4.5, epsilon = 1e-5);
@@ -49,7 +58,7 @@ fn an_unreachable_point_is_a_typed_error() {
     let model = report_model();
     let far = PhasePoint { x: 1e6, vx: -5000.0 };
     let quick = mintime::SwitchConfig::new(1e-6, 3, 5, 1e-2, 1e-6).expect("config");
-    match pulse_intercept(&model, far, PulseFreedom::ChapterPulses, 4.5, &quick, 0.05) {
+    match pulse_intercept(&model, far, TargetMotion::Fixed, PulseFreedom::ChapterPulses, 4.5, &quick, 0.05) {
         Err(Error::Unreachable { residual, .. }) => assert!(residual > 1.0),
         other => panic!("expected Unreachable, got {other:?}"),
     }
@@ -57,7 +66,16 @@ fn an_unreachable_point_is_a_typed_error() {
         minimum_time(
             &model,
             far,
-            &pulse_intercept(&model, THESIS_TARGET, PulseFreedom::FixedInterceptTime, 4.5, &config(), 0.05).unwrap(),
+            &pulse_intercept(
+                &model,
+                THESIS_TARGET,
+                TargetMotion::Fixed,
+                PulseFreedom::FixedInterceptTime,
+                4.5,
+                &config(),
+                0.05
+            )
+            .unwrap(),
             2,
             &[0.5],
             &config(),
@@ -85,4 +103,39 @@ fn every_flight_of_the_class_lies_in_the_region() {
     }
     assert!(matches!(region.raster((0.0, 0.0), (0.0, 1.0), 10, 10), Err(Error::InvalidTime { .. })));
     assert!(matches!(region.raster((0.0, 1.0), (0.0, 1.0), 0, 10), Err(Error::InvalidCount { .. })));
+}
+
+#[test]
+fn a_moving_target_is_met_in_position_and_velocity() {
+    // The target flies at 310 ft/s and is at 2,600 ft at 4.5 s.
+    let model = report_model();
+    let motion = TargetMotion::ConstantVelocity { at_time: 4.5 };
+    let solved =
+        pulse_intercept(&model, THESIS_TARGET, motion, PulseFreedom::ChapterPulses, 4.5, &config(), 0.05).unwrap();
+    let flight = fly(&model, &solved.schedule, solved.final_time, 0.05).unwrap();
+    let target = motion.at(THESIS_TARGET, solved.final_time);
+    assert!((flight.last().position[0] - target.x).abs() < 1e-4);
+    assert!((flight.last().velocity[0] - target.vx).abs() < 1e-4);
+}
+
+#[test]
+fn the_open_loop_law_without_noise_meets_the_target() {
+    // stochreg's step maps of the deterministic schedule, without noise, must
+    // reproduce what f8 flies: the attacker meets the target point.
+    use f8::stochastic::{StochasticConfig, manifold_distance, open_loop, regulator};
+    let model = F8Model::thesis("whole,deg,rad/s,level".parse().expect("reading"));
+    let det =
+        pulse_intercept(&model, THESIS_TARGET, TargetMotion::Fixed, PulseFreedom::ChapterPulses, 4.5, &config(), 0.01)
+            .unwrap();
+    let cfg = StochasticConfig::new(THESIS_TARGET, TargetMotion::Fixed, 100.0, 50.0, 0.0, 5.0, 0.01).unwrap();
+    let reg = regulator(&model, &cfg).unwrap();
+    let law = stochreg::Propagator::new(
+        &reg,
+        &open_loop(&det.schedule, &cfg.grid().unwrap()).unwrap(),
+        stochreg::Scheme::Exact,
+    )
+    .unwrap();
+    let closest = law.mean_trajectory().iter().map(|x| manifold_distance(&cfg, x)).fold(f64::INFINITY, f64::min);
+    // The pulses are averaged over 0.01 s steps and the intercept falls between grid points.
+    assert!(closest < 0.1, "closest approach {closest}");
 }

@@ -1,0 +1,308 @@
+//! Figure 14 and Eq. 4.2: the x-plane of Eq. 4.1 with random disturbances,
+//! as a linear stochastic regulator problem for `stochreg`.
+//!
+//! The state is the target-relative x-plane with the pitch channel and a
+//! constant (the x-plane target is no equilibrium, so its offset enters
+//! through a constant state that stays 1):
+//!
+//! s = (e_x, e_v, x4, x6, 1), e_x = x - x*, e_v = V - vx*,
+//!
+//! e_x' = e_v + vx*,
+//! e_v' = x5' of Eq. 4.1 with x5 = e_v + (vx* - o),
+//! x4' and x6' of Eq. 4.1,
+//!
+//! where o is the trim airspeed under [`crate::Airspeed::Perturbation`] and
+//! 0 under [`crate::Airspeed::Whole`]. This is exact for the earth x
+//! velocity vx = V, that is for u1 = 0 (no heading change) and the
+//! [`crate::FlightPath::Level`] reading; for gamma = theta it drops the
+//! factor cos(theta), which a few degrees of pitch leave within 0.3%.
+//!
+//! The target manifold of Eq. 3.2 is the ellipse
+//! (e_x / a)^2 + (e_v / b)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2) on the first
+//! two states, r = 1, rho0 = 1), and the disturbance is white noise on the
+//! velocity equation (an along-track gust acceleration) of a chosen intensity.
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+use stochreg::{ControlSchedule, Noise, Regulator, RegulatorSpec};
+
+use crate::chapter4::TargetMotion;
+use crate::flight::Schedule;
+use crate::model::{F8Model, PITCH, PITCH_RATE, VELOCITY};
+use crate::phase_plane::PhasePoint;
+use crate::readings::Airspeed;
+use crate::{Error, Result};
+
+/// Number of states of the stochastic x-plane problem.
+pub const STATES: usize = 5;
+
+/// The validated setting of the stochastic x-plane problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StochasticConfig {
+    target: PhasePoint,
+    motion: TargetMotion,
+    position_radius: f64,
+    velocity_radius: f64,
+    gust_intensity: f64,
+    horizon: f64,
+    dt: f64,
+}
+
+impl StochasticConfig {
+    /// The target point and its motion, the ellipse's semi-axes (ft, ft/s), the intensity
+    /// W of the white gust acceleration on the velocity equation
+    /// (ft^2/s^3: its variance over dt is W dt), the horizon and the step (s).
+    ///
+    /// # Errors
+    /// [`Error::InvalidTrim`] for a non-finite target, [`Error::InvalidTime`]
+    /// for a radius, intensity, horizon or step that is not positive and
+    /// finite (a zero intensity is allowed), or a step that does not divide
+    /// the horizon.
+    pub fn new(
+        target: PhasePoint,
+        motion: TargetMotion,
+        position_radius: f64,
+        velocity_radius: f64,
+        gust_intensity: f64,
+        horizon: f64,
+        dt: f64,
+    ) -> Result<Self> {
+        for (what, value) in [("target x", target.x), ("target vx", target.vx)] {
+            if !value.is_finite() {
+                return Err(Error::InvalidTrim { what, value, reason: "finite" });
+            }
+        }
+        for (what, value) in [
+            ("position radius", position_radius),
+            ("velocity radius", velocity_radius),
+            ("horizon", horizon),
+            ("step", dt),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::InvalidTime { what, value, requirement: "positive and finite" });
+            }
+        }
+        if !(gust_intensity.is_finite() && gust_intensity >= 0.0) {
+            return Err(Error::InvalidTime {
+                what: "gust intensity",
+                value: gust_intensity,
+                requirement: "non-negative and finite",
+            });
+        }
+        lti::TimeGrid::new(0.0, horizon, dt)?;
+        if let TargetMotion::ConstantVelocity { at_time } = motion
+            && !at_time.is_finite()
+        {
+            return Err(Error::InvalidTime { what: "target time", value: at_time, requirement: "finite" });
+        }
+        Ok(Self { target, motion, position_radius, velocity_radius, gust_intensity, horizon, dt })
+    }
+
+    /// The target point.
+    pub fn target(&self) -> PhasePoint {
+        self.target
+    }
+
+    /// The target's motion.
+    pub fn motion(&self) -> TargetMotion {
+        self.motion
+    }
+
+    /// The simulation grid.
+    ///
+    /// # Errors
+    /// None in practice: the grid was checked at construction.
+    pub fn grid(&self) -> Result<lti::TimeGrid> {
+        Ok(lti::TimeGrid::new(0.0, self.horizon, self.dt)?)
+    }
+}
+
+/// The linear plant (A, B) of the target-relative x-plane with commands in rad/s.
+pub fn xplane_plant(
+    model: &F8Model,
+    target: PhasePoint,
+    motion: TargetMotion,
+) -> (SMatrix<f64, STATES, STATES>, SVector<f64, STATES>) {
+    let a41 = crate::eq_4_1_a();
+    let b41 = model.command_plant().b().column(1).into_owned();
+    let offset = match model.readings().airspeed {
+        Airspeed::Perturbation => model.trim().airspeed(),
+        Airspeed::Whole => 0.0,
+    };
+    // x5 = e_v + (vx* - o) c.
+    let x5_const = target.vx - offset;
+    let mut a = SMatrix::<f64, STATES, STATES>::zeros();
+    // e_x' = e_v + vx* c for a fixed point, e_v for a target moving at vx*.
+    a[(0, 1)] = 1.0;
+    if motion == TargetMotion::Fixed {
+        a[(0, 4)] = target.vx;
+    }
+    // Rows of Eq. 4.1 for x5, x4, x6 on (e_v, x4, x6, c).
+    for (row, eq_row) in [(1, VELOCITY), (2, PITCH_RATE), (3, PITCH)] {
+        a[(row, 1)] = a41[(eq_row, VELOCITY)];
+        a[(row, 2)] = a41[(eq_row, PITCH_RATE)];
+        a[(row, 3)] = a41[(eq_row, PITCH)];
+        a[(row, 4)] = a41[(eq_row, VELOCITY)] * x5_const;
+    }
+    let mut b = SVector::<f64, STATES>::zeros();
+    b[1] = b41[VELOCITY];
+    b[2] = b41[PITCH_RATE];
+    b[3] = b41[PITCH];
+    (a, b)
+}
+
+/// The initial state of the relative x-plane at the chapter's start.
+pub fn initial_state(model: &F8Model, target: PhasePoint, motion: TargetMotion) -> SVector<f64, STATES> {
+    let x = model.initial_state();
+    let start = motion.at(target, 0.0);
+    SVector::<f64, STATES>::new(-start.x, model.airspeed(&x) - start.vx, x[PITCH_RATE], x[PITCH], 1.0)
+}
+
+/// The stochastic regulator problem of Eq. 3.1 to 3.5 for the x-plane, with
+/// control weight U = 1 (rad/s)^-2.
+///
+/// # Errors
+/// The validation errors of `stochreg::Regulator::new`.
+pub fn regulator(model: &F8Model, config: &StochasticConfig) -> Result<Regulator<STATES, 1>> {
+    let (a, b) = xplane_plant(model, config.target, config.motion);
+    let a_tilde_inv = DMatrix::from_row_slice(
+        2,
+        2,
+        &[1.0 / config.position_radius.powi(2), 0.0, 0.0, 1.0 / config.velocity_radius.powi(2)],
+    );
+    let mut q = SMatrix::<f64, STATES, STATES>::zeros();
+    q[(1, 1)] = config.gust_intensity;
+    Ok(Regulator::new(RegulatorSpec {
+        a,
+        b,
+        a_tilde_inv,
+        control_weight: SMatrix::<f64, 1, 1>::identity(),
+        noise: Noise::Diffusion(q),
+        x0: initial_state(model, config.target, config.motion),
+        t0: 0.0,
+        tf: config.horizon,
+        dt: config.dt,
+    })?)
+}
+
+/// The open-loop schedule of a command `schedule` on the regulator's grid:
+/// the u2 command averaged over each step (exact in its integral, so a
+/// switch between grid points is not rounded to one).
+///
+/// # Errors
+/// The errors of `stochreg::ControlSchedule::open_loop`.
+pub fn open_loop(schedule: &Schedule, grid: &lti::TimeGrid) -> Result<ControlSchedule<STATES, 1>> {
+    let mut inputs = Vec::with_capacity(grid.steps() + 1);
+    for k in 0..=grid.steps() {
+        let (t0, t1) = (grid.time(k), grid.time(k) + grid.dt());
+        // Integrate the piecewise-constant u2 over [t0, t1].
+        let mut start = 0.0f64;
+        let mut integral = 0.0;
+        for (duration, u) in schedule.segments() {
+            let (lo, hi) = (start.max(t0), (start + duration).min(t1));
+            if hi > lo {
+                integral += u[1] * (hi - lo);
+            }
+            start += duration;
+        }
+        inputs.push(SVector::<f64, 1>::new(integral / grid.dt()));
+    }
+    Ok(ControlSchedule::open_loop(*grid, inputs)?)
+}
+
+/// The covariance of the noisy state at every grid point of a law's step
+/// maps, from a deterministic start: P_0 = 0, P_{k+1} = F_k P_k F_k^T + L_k L_k^T.
+pub fn covariances(law: &stochreg::Propagator<STATES>) -> Vec<SMatrix<f64, STATES, STATES>> {
+    let mut p = SMatrix::<f64, STATES, STATES>::zeros();
+    let mut out = vec![p];
+    for k in 0..law.steps() {
+        let (f, _, l) = law.step_map(k);
+        p = f * p * f.transpose() + l * l.transpose();
+        out.push(p);
+    }
+    out
+}
+
+/// The target-manifold distance sqrt((e_x / a)^2 + (e_v / b)^2) of a state.
+pub fn manifold_distance(config: &StochasticConfig, s: &SVector<f64, STATES>) -> f64 {
+    ((s[0] / config.position_radius).powi(2) + (s[1] / config.velocity_radius).powi(2)).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Readings, fly};
+
+    #[test]
+    fn relative_plant_matches_the_level_flight() {
+        // Noise-free and with vx = V (level reading), the relative plant must
+        // reproduce the earth flight of the same schedule.
+        for text in ["whole,deg,rad/s,level", "perturbation,rad,rad/s,level"] {
+            let model = F8Model::thesis(text.parse::<Readings>().unwrap());
+            let target = PhasePoint { x: 2600.0, vx: 310.0 };
+            let (a, b) = xplane_plant(&model, target, TargetMotion::Fixed);
+            let plant = lti::StateSpace::new(a, b).unwrap();
+            let schedule = crate::chapter4::thesis_schedule(&model);
+            let segments: Vec<(f64, SVector<f64, 1>)> =
+                schedule.segments().iter().map(|(d, u)| (*d, SVector::<f64, 1>::new(u[1]))).collect();
+            let end = plant.response_piecewise(&initial_state(&model, target, TargetMotion::Fixed), &segments).unwrap();
+            let moving = TargetMotion::ConstantVelocity { at_time: 4.5 };
+            let (am, bm) = xplane_plant(&model, target, moving);
+            let relative = lti::StateSpace::new(am, bm)
+                .unwrap()
+                .response_piecewise(&initial_state(&model, target, moving), &segments)
+                .unwrap();
+            let target_x = moving.at(target, 3.4).x;
+            let flight = fly(&model, &schedule, 3.4, 0.001).unwrap();
+            let last = flight.last();
+            assert!((end[0] + target.x - last.position[0]).abs() < 1e-6 * last.position[0].abs(), "{text}");
+            assert!((end[1] + target.vx - last.velocity[0]).abs() < 1e-6 * last.velocity[0].abs(), "{text}");
+            assert!((end[4] - 1.0).abs() < 1e-12);
+            assert!((relative[0] + target_x - last.position[0]).abs() < 1e-6 * last.position[0].abs(), "{text}");
+        }
+    }
+
+    #[test]
+    fn covariance_of_an_open_loop_gust_matches_the_closed_form() {
+        // With drag and pitch coupling removed the gust integrates twice:
+        // var(e_v) = W t, var(e_x) = W t^3 / 3. Check the recursion on a
+        // plant where that holds: u = 0, and only the first two states matter
+        // for short times (drag 0.083/s changes var(e_v) by under 1% at 0.1 s).
+        let model = F8Model::thesis(Readings::default());
+        let config = StochasticConfig::new(
+            PhasePoint { x: 100.0, vx: 700.0 },
+            TargetMotion::Fixed,
+            1.0,
+            1.0,
+            4.0,
+            0.1,
+            0.01,
+        )
+        .unwrap();
+        let reg = regulator(&model, &config).unwrap();
+        let grid = config.grid().unwrap();
+        let law = stochreg::Propagator::new(
+            &reg,
+            &stochreg::ControlSchedule::open_loop(grid, vec![SVector::<f64, 1>::zeros(); 11]).unwrap(),
+            stochreg::Scheme::Exact,
+        )
+        .unwrap();
+        let p = covariances(&law);
+        let t = 0.1;
+        assert!((p[10][(1, 1)] / (4.0 * t) - 1.0).abs() < 0.01);
+        assert!((p[10][(0, 0)] / (4.0 * t.powi(3) / 3.0) - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn bad_configs_are_typed_errors() {
+        let p = PhasePoint { x: 1.0, vx: 1.0 };
+        assert!(StochasticConfig::new(p, TargetMotion::Fixed, 0.0, 1.0, 1.0, 5.0, 0.01).is_err());
+        assert!(StochasticConfig::new(p, TargetMotion::Fixed, 1.0, 1.0, -1.0, 5.0, 0.01).is_err());
+        assert!(StochasticConfig::new(p, TargetMotion::Fixed, 1.0, 1.0, 1.0, 5.0, 0.03).is_err());
+        assert!(
+            StochasticConfig::new(PhasePoint { x: f64::NAN, vx: 1.0 }, TargetMotion::Fixed, 1.0, 1.0, 1.0, 5.0, 0.01)
+                .is_err()
+        );
+        assert!(StochasticConfig::new(p, TargetMotion::Fixed, 1.0, 1.0, 0.0, 5.0, 0.01).is_ok());
+    }
+}
