@@ -5,9 +5,9 @@ use anyhow::Result;
 use nalgebra::Matrix2;
 use plotters::prelude::SeriesLabelPosition;
 use stochreg::{
-    EmpiricalCurve, EnergyForm, EnergyMethod, EnergyTerms, GainReading, HistogramSpec, McConfig, Propagator, Regulator,
-    RiccatiMethod, Scheme, SearchConfig, Tally, chapter3, direct_search, energy, histogram_curve, mean_interval,
-    paired_difference, regulator_care, solve_riccati, wilson,
+    EmpiricalCurve, EnergyForm, EnergyMethod, EnergyTerms, GainReading, HistogramSpec, McConfig, Metric, Propagator,
+    Regulator, RiccatiMethod, Scheme, SearchConfig, Tally, Target, chapter3, direct_search, energy, histogram_curve,
+    mean_interval, paired_difference, regulator_care, solve_riccati, wilson,
 };
 
 use crate::plot::{LinePlot, Series, lines};
@@ -54,6 +54,7 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     bar.inc(1);
     let big = large_n_study(&mut s, &reg, &energies)?;
     bar.inc(1);
+    readings_table(&mut s, &reg)?;
     let continuous = continuous_study(&mut s, &reg)?;
     bar.inc(1);
     search_and_figures(&mut s, &reg, &energies, &small, &big, &continuous)?;
@@ -253,6 +254,44 @@ fn large_n_study(s: &mut Section, reg: &Regulator<2, 1>, en: &Energies) -> Resul
     s.ours("ch3.p_k60_thesis_grid_lower", "lower 95% end of ch3.p_k60_thesis_grid", "1", w.lower, "Wilson");
     s.ours("ch3.p_k60_thesis_grid_upper", "upper 95% end of ch3.p_k60_thesis_grid", "1", w.upper, "Wilson");
     Ok(BigStudy { tally, histogram })
+}
+
+/// P at K = 60 under each reading of the scheme and of Eq. 3.9, on common random numbers.
+fn readings_table(s: &mut Section, reg: &Regulator<2, 1>) -> Result<()> {
+    let n = 1u64 << 18;
+    let schemes = [
+        ("RK4, noise held, gain held (thesis, default)", HELD),
+        ("RK4, noise held, gain interpolated in the step", Scheme::Rk4NoiseHeld(GainReading::Interpolated)),
+        ("exact (Van Loan), gain held", Scheme::Exact),
+    ];
+    let mut rows = Vec::new();
+    for metric in [Metric::Distance, Metric::QuadraticForm] {
+        let target = Target::new(chapter3::RADIUS, chapter3::RHO0, metric)?;
+        let laws = schemes
+            .iter()
+            .map(|(_, scheme)| chapter3::propagator(reg, 60.0, *scheme))
+            .collect::<stochreg::Result<Vec<_>>>()?;
+        let tally = stochreg::simulate(&laws, &McConfig::new(n, SEED, target)?)?;
+        for ((label, _), lt) in schemes.iter().zip(&tally.loops) {
+            let w = wilson(lt.hits, tally.samples, 0.95)?;
+            rows.push(vec![
+                match metric {
+                    Metric::Distance => "sqrt(x'x)/r <= 3 (worked example)".to_string(),
+                    Metric::QuadraticForm => "x'x/r <= 3 (Eq. 3.9 as printed)".to_string(),
+                },
+                (*label).to_string(),
+                format!("{:.4} [{:.4}, {:.4}]", w.estimate, w.lower, w.upper),
+            ]);
+        }
+    }
+    s.text(format!(
+        "**Readings at K = 60** (0.1 s grid minimum, N = {n}, common random numbers within each target reading). \
+         The scheme readings differ by less than the thesis's sampling error; Eq. 3.9's printed quadratic form \
+         (|x| <= sqrt(0.3) = 0.55 instead of 0.3) would give a far larger probability than the printed 0.61, \
+         which supports the worked example's distance reading:"
+    ));
+    s.table(&["target statistic", "scheme", "P [95% Wilson]"], rows);
+    Ok(())
 }
 
 struct ContinuousStudy {
