@@ -457,7 +457,7 @@ fn sweep(ctx: &Context, s: &mut Section) -> Result<()> {
                 bar.inc(1);
             }
             rows.push(row);
-            let color = li + 4 * pi;
+            let color = li;
             let label = format!("{key}, lag {} s", fmt_num(lag));
             if pi == 0 {
                 p_series.push(Series::line(&label, p_points, color));
@@ -486,7 +486,7 @@ fn sweep(ctx: &Context, s: &mut Section) -> Result<()> {
     p_plot.legend = SeriesLabelPosition::LowerLeft;
     s.figure(
         "director_sweep_probability",
-        &format!("Probability of acquiring the Figure 2 target within 10 s against reaction delay (s), one line per neuromotor lag; solid the min-time director, dashed the linear whole-estimate pilot; {SWEEP_SAMPLES} runs per point"),
+        &format!("Probability of acquiring the Figure 2 target within 10 s against reaction delay (s), one line per neuromotor lag; solid the min-time director, dashed the linear whole-estimate pilot (same colour, same lag); {SWEEP_SAMPLES} runs per point"),
         lines(&p_plot)?,
     );
     let mut t_plot = LinePlot::new(
