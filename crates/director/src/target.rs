@@ -241,6 +241,32 @@ mod tests {
     }
 
     #[test]
+    fn gauss_markov_acceleration_has_its_stationary_statistics() {
+        // Exact AR(1) discretization: variance std^2 and lag-one correlation
+        // e^(-dt/tau) at every step; check both over a long run.
+        let (std, tau, dt) = (0.3, 0.5, 0.01);
+        let m = Manoeuvre::GaussMarkov { std, time_constant: tau };
+        let target = Target::Angular { angle: 0.0, rate: 0.0, manoeuvre: m };
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        let mut s = TargetState::start(&target, &mut rng);
+        let n = 200_000;
+        let (mut sum2, mut lag1, mut prev) = (0.0, 0.0, s.accel());
+        for k in 0..n {
+            s.step(&m, k as f64 * dt, dt, &mut rng);
+            let a = s.accel();
+            sum2 += a * a;
+            lag1 += a * prev;
+            prev = a;
+        }
+        let var = sum2 / n as f64;
+        let rho = lag1 / sum2;
+        // 200 000 samples of a process with correlation time 50 steps: ~2000
+        // independent ones, so a few percent of sampling error.
+        assert!((var / (std * std) - 1.0).abs() < 0.1, "variance {var}");
+        assert!((rho - (-dt / tau).exp()).abs() < 2e-3, "lag-one correlation {rho}");
+    }
+
+    #[test]
     fn bad_targets_are_errors() {
         let t = Target::Planar { position: (0.0, 0.0), speed: 0.0, heading: 0.0, manoeuvre: Manoeuvre::None };
         assert!(t.validate().is_err());

@@ -168,3 +168,29 @@ fn bad_director_settings_are_errors() {
     assert!(director::MinTimePilot::new(bad, model(), -1.0, 1.0).is_err());
     assert!(director::MinTimePilot::new(director::MinTimeSettings::default(), model(), 1.0, -1.0).is_err());
 }
+
+#[test]
+fn figure2_naive_pilots_turn_as_the_thesis_says() {
+    // "If a pilot model were used incorporating only line-of-sight error angle
+    // ... the control signal would be to turn left. ... also utilize the
+    // line-of-sight derivative ... would result in a turn to the right."
+    let limits = InputLimits::symmetric(0.3).unwrap();
+    let plant = PitchPlant::new(model(), limits, 0.0, 0.0).unwrap();
+    let bearing = 5f64.to_radians();
+    let target = Target::Planar {
+        position: (800.0 * bearing.cos(), 800.0 * bearing.sin()),
+        speed: 200.0,
+        heading: -std::f64::consts::FRAC_PI_2,
+        manoeuvre: Manoeuvre::Constant { acceleration: 40.0 },
+    };
+    let estimator =
+        EstimatorConfig::new(EstimatorSettings { observation_noise_db: None, ..Default::default() }).unwrap();
+    let hand = NeuromuscularConfig::new(NeuromuscularSettings { motor_noise_db: None, ..Default::default() }).unwrap();
+    let settings = EngagementSettings { duration: 2.0, ..Default::default() };
+    let e = Engagement::new(settings, plant, target, estimator, hand).unwrap();
+    let g = PursuitGains::default();
+    let angle = e.run(&LinearPilot::new(LinearLaw::AngleOnly, model(), g), 0, 0, false).unwrap();
+    let rate = e.run(&LinearPilot::new(LinearLaw::AngleRate, model(), g), 0, 0, false).unwrap();
+    assert_eq!(angle.turn, Turn::Left);
+    assert_eq!(rate.turn, Turn::Right);
+}
