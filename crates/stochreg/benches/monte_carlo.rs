@@ -39,6 +39,21 @@ fn normals(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
+    group.bench_function("chacha8_fast_normal_per_sample_stream", |b| {
+        b.iter(|| {
+            use rayon::prelude::*;
+            let base = ChaCha8Rng::seed_from_u64(1);
+            let normal = stochreg::FastNormal::new();
+            (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let mut rng = base.clone();
+                    rng.set_stream(i);
+                    (0..60).map(|_| normal.sample(&mut rng)).sum::<f64>()
+                })
+                .sum::<f64>()
+        })
+    });
     group.finish();
 }
 
