@@ -28,7 +28,7 @@ fn model() -> Result<lti::PitchModel> {
     Ok(lti::PitchModel::new(1.0, 1.0)?)
 }
 
-/// The four pilots, all fed by the same estimator.
+/// The five pilots, all fed by the same estimator.
 fn pilots() -> Result<Vec<(&'static str, Pilot)>> {
     let m = model()?;
     let g = PursuitGains::default();
@@ -198,7 +198,7 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     s.figure("fig02", "Figure 2 made quantitative: the target's path and the attackers' paths (noise-free eye and hand, 0.2 s delay, 0.1 s lag), x along the attacker's initial heading, y to its left, m; dots mark acquisition", figure2_paths(&traces)?);
     s.figure(
         "director_fig2_error",
-        "Pointing error (line of sight minus heading, deg) against time (s) for the four pilots of Figure 2, noise-free; the band is the 1 degree acquisition tolerance",
+        "Pointing error (line of sight minus heading, deg) against time (s) for the five pilots of Figure 2, noise-free; the band is the 1 degree acquisition tolerance",
         figure2_errors(&traces)?,
     );
     angular(ctx, &mut s)?;
