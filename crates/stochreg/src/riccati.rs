@@ -23,8 +23,9 @@ pub enum RiccatiMethod {
 }
 
 impl RiccatiMethod {
-    /// The converged method with tolerance 1e-12 and up to 12 doublings.
-    pub const CONVERGED: Self = Self::Converged { tolerance: 1e-12, max_doublings: 12 };
+    /// The converged method with tolerance 1e-10 (RK4's error is then about
+    /// 1e-10 / 15, above the round-off floor of thousands of substeps) and up to 14 doublings.
+    pub const CONVERGED: Self = Self::Converged { tolerance: 1e-10, max_doublings: 14 };
 }
 
 /// Above this max-norm R is treated as having escaped to infinity.
