@@ -1,4 +1,7 @@
-//! `cargo xtask engage SCENARIO.toml [--plot FILE.svg]`: fly one scenario file, print its metrics, write a plot.
+//! `cargo xtask engage SCENARIO.toml [--plot FILE.svg]`: fly one scenario file, print its metrics, write plots.
+//!
+//! The angle plot goes to FILE.svg (default `target/engage/<stem>.svg`); for a
+//! planar target the paths go beside it as `<stem>_paths.svg`.
 //!
 //! A malformed or inconsistent scenario prints one line naming the field and
 //! the problem and exits with status 2; a failing run exits with status 1.
@@ -109,6 +112,14 @@ fn fly(s: &Scenario, stem: &str, plot_path: &Path) -> anyhow::Result<()> {
         }
         std::fs::write(plot_path, svg)?;
         println!("plot: {}", plot_path.display());
+        if tr.target_position.iter().any(|p| *p != (0.0, 0.0)) {
+            let mut paths = LinePlot::new(&format!("{name}: paths, sample 0"), "x (m)", "y (m)");
+            paths.series.push(Series::dashed("target", tr.target_position.clone(), 0));
+            paths.series.push(Series::line("attacker", tr.attacker_position.clone(), 1));
+            let paths_path = plot_path.with_file_name(format!("{stem}_paths.svg"));
+            std::fs::write(&paths_path, lines(&paths)?)?;
+            println!("paths: {}", paths_path.display());
+        }
     }
     Ok(())
 }
