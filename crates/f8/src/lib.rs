@@ -4,12 +4,21 @@
 //! inputs), the chapter's input limits (|u1| <= pi/2 rad/s, |u2| <= 0.05
 //! rad/s, saturated or rejected by an explicit [`LimitPolicy`]), the trim
 //! (700 ft/s along x at 12,000 ft), body-to-earth kinematics for
-//! coordinated, sideslip-free flight, and the x-plane phase plane of
-//! Figures 11 to 13 with its reachable region.
+//! coordinated, sideslip-free flight, and the Chapter IV scenarios:
+//!
+//! - [`fly`], [`fly_feedback`], [`track`]: RK4 flights with earth positions;
+//! - [`phase_plane`]: the x-plane of Figures 11 to 13 and its reachable region;
+//! - [`earth`]: Eq. 4.1 plus kinematics as a plant for `mintime`'s
+//!   switching-time optimizer;
+//! - [`chapter4`]: the Figure 13 schedule, switch times that reach an
+//!   x-plane target, the multi-switch minimum time with both inputs;
+//! - [`stochastic`]: the x-plane with random disturbances as a `stochreg`
+//!   regulator problem (Figure 14, Eq. 4.2).
 //!
 //! The thesis leaves the units and the meaning of some states open; every
 //! choice is a [`Readings`] option (see the [`readings`] module), never a
-//! silent assumption.
+//! silent assumption. No single reading makes every entry of Eq. 4.1
+//! physical (the gravity term needs radians, the u2 column degrees).
 //!
 //! # Example
 //! ```

@@ -269,16 +269,9 @@ mod tests {
         // plant where that holds: u = 0, and only the first two states matter
         // for short times (drag 0.083/s changes var(e_v) by under 1% at 0.1 s).
         let model = F8Model::thesis(Readings::default());
-        let config = StochasticConfig::new(
-            PhasePoint { x: 100.0, vx: 700.0 },
-            TargetMotion::Fixed,
-            1.0,
-            1.0,
-            4.0,
-            0.1,
-            0.01,
-        )
-        .unwrap();
+        let config =
+            StochasticConfig::new(PhasePoint { x: 100.0, vx: 700.0 }, TargetMotion::Fixed, 1.0, 1.0, 4.0, 0.1, 0.01)
+                .unwrap();
         let reg = regulator(&model, &config).unwrap();
         let grid = config.grid().unwrap();
         let law = stochreg::Propagator::new(

@@ -27,8 +27,8 @@ const HORIZON: f64 = 5.0;
 pub(crate) fn run(ctx: &Context) -> Result<Section> {
     let mut s = Section::new("ch4", "Chapter IV: an attacker/target aircraft application (F-8)");
     s.text(
-        "Eq. 4.1 is implemented exactly as printed (`f8::eq_4_1_a`, `f8::eq_4_1_b`), with the limits |u1| <= pi/2 rad/s \
-         and |u2| <= 0.05 rad/s (saturated; `LimitPolicy::Reject` errs instead), and flown by RK4 (steps <= 0.01 s, \
+        "Eq. 4.1 is implemented exactly as printed (`f8::eq_4_1_a`, `f8::eq_4_1_b`), with the limits \
+         |u1| <= pi/2 rad/s and |u2| <= 0.05 rad/s (saturated; `LimitPolicy::Reject` errs instead), and flown by RK4 (steps <= 0.01 s, \
          switch times on step boundaries) together with the earth kinematics of a coordinated, sideslip-free \
          aircraft: vx = V cos(gamma) cos(psi), vy = V cos(gamma) sin(psi), altitude rate V sin(gamma), psi = x3, \
          starting at 700 ft/s along x at 12,000 ft.\n\n\
@@ -118,13 +118,13 @@ fn readings_table(s: &mut Section) -> Result<()> {
     s.text(format!(
         "Where the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, 0 until 2.9 s, -0.05 for 0.5 s, 0 after) \
          takes the attacker at 4.5 s under each reading. **No reading reproduces the chapter's intercept point \
-         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}, the other flight-path readings within 0.1 of it); the readings with x5 the whole \
-         airspeed and a small flight-path angle (angles in degrees with B on rad/s, or gamma = 0) all land \
-         within 80 ft and 95 ft/s of it, while every perturbation reading accelerates the aircraft (its nose \
-         drops and -32.163 x6 speeds it up) to 880 ft/s, and every reading with B on deg/s or with radians and \
-         gamma = theta loops or dives it through thousands of feet. The figures below use `{REPORT_READING}` \
-         (x5 whole airspeed, x5(0) = 700 ft/s, as the text's initial condition reads literally; angles in \
-         degrees, the only unit in which the u2 column gives plausible pitch motion; B on rad/s, the chapter's \
+         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}); the readings with x5 the \
+         whole airspeed and a small flight-path angle (angles in degrees with B on rad/s, any gamma, or \
+         radians with gamma = 0) all land within 80 ft and 95 ft/s of it. The perturbation readings with B on \
+         rad/s speed the aircraft up to 883 ft/s instead (its nose drops and -32.163 x6 accelerates it), and \
+         every reading with B on deg/s, or with radians and a pitching flight path, loops or dives it. The \
+         figures below use `{REPORT_READING}` (x5 whole airspeed, x5(0) = 700 ft/s, as the text's initial \
+         condition reads literally; angles in degrees, the only unit in which the u2 column gives plausible pitch motion; B on rad/s, the chapter's \
          stated unit; gamma = pitch angle). The library's default reading is the consistent linearization \
          (perturbation, radians) instead.",
     ));
@@ -298,7 +298,7 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
         STEP,
     );
     let mut series = vec![Series::line("chapter's schedule (switch 2.9 s)", path(&flight), 0)];
-    let mut inputs_series = vec![Series::line("chapter's u2", input_path(&thesis_schedule(model), 1, 1.0), 0)];
+    let mut inputs_series = vec![Series::line("chapter's u2", input_path(&thesis_schedule(model), 1, 1.0, HORIZON), 0)];
     match &chapter_class {
         Ok(sol) => {
             let t1 = sol.switch_times[1].get(1).copied().context("no switch time")?;
@@ -340,7 +340,11 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
                 path(&f),
                 2,
             ));
-            inputs_series.push(Series::dashed("mintime u2, 0.5 s pulses", input_path(&sol.schedule, 1, 1.0), 2));
+            inputs_series.push(Series::dashed(
+                "mintime u2, 0.5 s pulses",
+                input_path(&sol.schedule, 1, 1.0, HORIZON),
+                2,
+            ));
         }
         Err(f8::Error::Unreachable { residual, .. }) => s.ours(
             "ch4.fig13.mintime_residual",
@@ -379,7 +383,7 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
     series.push(Series::dashed(&format!("mintime, tf = 4.5 s: pulse {f1:.3}-{f2:.3} s"), path(&fixed_flight), 3));
     series.push(Series::points("thesis target (2600 ft, 310 ft/s)", vec![(THESIS_TARGET.x, THESIS_TARGET.vx)], 1));
     series.push(Series::points("chapter's schedule at 4.5 s", vec![(reached.x, reached.vx)], 0));
-    inputs_series.push(Series::dashed("mintime u2, tf = 4.5 s", input_path(&fixed.schedule, 1, 1.0), 3));
+    inputs_series.push(Series::dashed("mintime u2, tf = 4.5 s", input_path(&fixed.schedule, 1, 1.0, HORIZON), 3));
     let x_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let v_range = plot::fit_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
     let svg = phase_plot("Figure 13: a suboptimal trajectory with switching at t1", None, &series, x_range, v_range)?;
@@ -405,9 +409,10 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
     Ok(())
 }
 
-/// One input of a schedule sampled every 0.01 s over 5 s, times `scale`.
-fn input_path(schedule: &Schedule, input: usize, scale: f64) -> Vec<(f64, f64)> {
-    (0..=500).map(|k| k as f64 * 0.01).map(|t| (t, schedule.at(t)[input] * scale)).collect()
+/// One input of a schedule sampled every 0.01 s up to `until` s, times `scale`.
+fn input_path(schedule: &Schedule, input: usize, scale: f64, until: f64) -> Vec<(f64, f64)> {
+    let n = (until / 0.01).round() as usize;
+    (0..=n).map(|k| k as f64 * 0.01).map(|t| (t, schedule.at(t.min(until - 1e-9))[input] * scale)).collect()
 }
 
 fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
@@ -489,16 +494,16 @@ fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
             "input (rad/s)",
         );
         lp.series = vec![
-            Series::line("one switch: u2", input_path(&one.schedule, 1, 1.0), 0),
-            Series::line("multi-switch: u2", input_path(&best.schedule, 1, 1.0), 1),
-            Series::dashed("multi-switch: u1 / 30", input_path(&best.schedule, 0, 1.0 / 30.0), 2),
+            Series::line("one switch: u2", input_path(&one.schedule, 1, 1.0, one.final_time), 0),
+            Series::line("multi-switch: u2", input_path(&best.schedule, 1, 1.0, best.final_time), 1),
+            Series::dashed("multi-switch: u1 / 30", input_path(&best.schedule, 0, 1.0 / 30.0, best.final_time), 2),
         ];
         lp.y_range = Some((-0.06, 0.06));
         s.figure(
             &format!("{}-schedules", prefix.replace(['.', '_'], "-")),
             &format!(
                 "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time \
-                 schedule with both inputs (intercept at {:.3} s, inputs after it not applied), reading `{name}`; \
+                 schedule with both inputs (intercept at {:.3} s; each drawn until its intercept), reading `{name}`; \
                  u2 in rad/s, u1 divided by 30 to share the axis (its bound pi/2 rad/s plots as 0.052).",
                 one.final_time, best.final_time
             ),
@@ -644,8 +649,8 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
          (reading `whole,deg,rad/s,level`, so that vx = V and the x-plane is exactly linear; u1 = 0) is written \
          relative to the target, (e_x, e_v) = (x - x_T, V - vx_T), with the pitch states and a constant state \
          (`f8::stochastic`). Disturbance (our choice; the thesis states none): white noise on the velocity \
-         equation, an along-track gust acceleration of intensity {gust} ft^2/s^3. Target manifold (our choice): the ellipse \
-         (e_x / {a_ft} ft)^2 + (e_v / {b_fps} ft/s)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2), r = 1, rho0 = 1). \
+         equation, an along-track gust acceleration of intensity {gust} ft^2/s^3. Target manifold (our \
+         choice): the ellipse (e_x / {a_ft} ft)^2 + (e_v / {b_fps} ft/s)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2), r = 1, rho0 = 1). \
          Horizon {horizon} s, step {dt} s, exact (Van Loan) discretization, entry counted on the grid, \
          {MC_SAMPLES} samples (seed {MC_SEED}) on common random numbers for every law, 95% Wilson intervals and \
          Newcombe intervals for the paired differences. The deterministic control is the chapter-class \
