@@ -133,6 +133,8 @@ pub struct SearchResult {
     pub best: KEvaluation,
     /// J(K*) against its grid neighbours.
     pub neighbours: Vec<PairedComparison>,
+    /// The Monte Carlo tally of the grid pass (every K of the grid, in order).
+    pub grid_tally: Tally,
 }
 
 fn law<const N: usize, const M: usize>(reg: &Regulator<N, M>, k: f64, config: &SearchConfig) -> Result<Propagator<N>> {
@@ -173,7 +175,7 @@ pub fn direct_search<const N: usize, const M: usize>(
     reg: &Regulator<N, M>,
     config: &SearchConfig,
 ) -> Result<SearchResult> {
-    let (grid, _) = evaluations(reg, &config.k_grid, config)?;
+    let (grid, grid_tally) = evaluations(reg, &config.k_grid, config)?;
     let best_grid = grid.iter().enumerate().max_by(|a, b| a.1.j.total_cmp(&b.1.j)).map_or(0, |(i, _)| i);
     let lo = config.k_grid[best_grid.saturating_sub(1)].ln();
     let hi = config.k_grid[(best_grid + 1).min(config.k_grid.len() - 1)].ln();
@@ -235,5 +237,5 @@ pub fn direct_search<const N: usize, const M: usize>(
             distinguishable: difference.lower > 0.0 || difference.upper < 0.0,
         });
     }
-    Ok(SearchResult { grid, best_grid, golden, best, neighbours })
+    Ok(SearchResult { grid, best_grid, golden, best, neighbours, grid_tally })
 }

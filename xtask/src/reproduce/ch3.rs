@@ -6,8 +6,8 @@ use nalgebra::Matrix2;
 use plotters::prelude::SeriesLabelPosition;
 use stochreg::{
     EmpiricalCurve, EnergyForm, EnergyMethod, EnergyTerms, GainReading, HistogramSpec, McConfig, Metric, Propagator,
-    Regulator, RiccatiMethod, Scheme, SearchConfig, Tally, Target, chapter3, direct_search, energy, histogram_curve,
-    mean_interval, paired_difference, regulator_care, solve_riccati, wilson,
+    Regulator, RiccatiMethod, Scheme, SearchConfig, SearchResult, Tally, Target, chapter3, direct_search, energy,
+    histogram_curve, mean_interval, paired_difference, regulator_care, solve_riccati, wilson,
 };
 
 use crate::plot::{LinePlot, Series, lines};
@@ -52,12 +52,13 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     bar.inc(1);
     let small = thesis_n_study(&mut s, &reg, &energies)?;
     bar.inc(1);
-    let big = large_n_study(&mut s, &reg, &energies)?;
+    let search = run_search(&reg)?;
+    let big = large_n_study(&mut s, &search.grid_tally, &energies)?;
     bar.inc(1);
     readings_table(&mut s, &reg)?;
     let continuous = continuous_study(&mut s, &reg)?;
     bar.inc(1);
-    search_and_figures(&mut s, &reg, &energies, &small, &big, &continuous)?;
+    search_and_figures(&mut s, &search, &energies, &small, &big, &continuous)?;
     bar.finish_and_clear();
     Ok(s)
 }
@@ -211,12 +212,22 @@ struct BigStudy {
     histogram: HistogramSpec,
 }
 
-fn large_n_study(s: &mut Section, reg: &Regulator<2, 1>, en: &Energies) -> Result<BigStudy> {
-    let histogram = HistogramSpec::new(15.0, 600)?;
-    let config = McConfig::new(BIG_N, SEED, chapter3::target()?)?.with_histogram(histogram);
-    let start = std::time::Instant::now();
-    let tally = stochreg::simulate(&laws(reg, &chapter3::K_GRID, RiccatiMethod::Thesis, HELD)?, &config)?;
-    let elapsed = start.elapsed().as_secs_f64();
+/// The sigma histogram of the large-N grid pass.
+fn big_histogram() -> Result<HistogramSpec> {
+    Ok(HistogramSpec::new(15.0, 600)?)
+}
+
+/// Direct search: the grid pass (which is also the large-N study), then golden-section in log K, printed
+/// energy form, N = 10^6, thesis scheme.
+fn run_search(reg: &Regulator<2, 1>) -> Result<SearchResult> {
+    let mc = McConfig::new(BIG_N, SEED, chapter3::target()?)?.with_histogram(big_histogram()?);
+    let config = SearchConfig::new(chapter3::K_GRID.to_vec(), mc, 4)?.with_energy_form(EnergyForm::KTimesV);
+    Ok(direct_search(reg, &config)?)
+}
+
+fn large_n_study(s: &mut Section, tally: &Tally, en: &Energies) -> Result<BigStudy> {
+    let tally = tally.clone();
+    let histogram = big_histogram()?;
     let mut rows = Vec::new();
     for (i, lt) in tally.loops.iter().enumerate() {
         let w = wilson(lt.hits, tally.samples, 0.95)?;
@@ -230,12 +241,11 @@ fn large_n_study(s: &mut Section, reg: &Regulator<2, 1>, en: &Energies) -> Resul
             format!("{:.4}", w.estimate - e.control_weight),
         ]);
     }
-    s.text(format!(
+    s.text(
         "**The same at N = 10^6 per K** (thesis scheme and grid minimum; one pass, all six K on common random \
-         numbers, histogram of sigma in 600 bins, memory independent of N; {:.1} s here on this machine, not a \
-         benchmark):",
-        elapsed
-    ));
+         numbers, histogram of sigma in 600 bins, memory independent of N; this pass is also the grid of the \
+         direct search below):",
+    );
     s.table(&["K", "P grid [95% Wilson]", "K int u^2", "int u^2", "J (K int u^2)", "J (int u^2)"], rows);
     let k60 = &tally.loops[4];
     let w = wilson(k60.hits, tally.samples, 0.95)?;
@@ -360,16 +370,12 @@ fn continuous_study(s: &mut Section, reg: &Regulator<2, 1>) -> Result<Continuous
 
 fn search_and_figures(
     s: &mut Section,
-    reg: &Regulator<2, 1>,
+    result: &SearchResult,
     en: &Energies,
     small: &SmallStudy,
     big: &BigStudy,
     cont: &ContinuousStudy,
 ) -> Result<()> {
-    // Direct search: grid then golden-section in log K, printed energy form, N = 10^6.
-    let config = SearchConfig::new(chapter3::K_GRID.to_vec(), McConfig::new(BIG_N, SEED, chapter3::target()?)?, 4)?
-        .with_energy_form(EnergyForm::KTimesV);
-    let result = direct_search(reg, &config)?;
     let best = result.best;
     let mut rows = Vec::new();
     for c in &result.neighbours {
