@@ -28,18 +28,18 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
     let mut s = Section::new("ch4", "Chapter IV: an attacker/target aircraft application (F-8)");
     s.text(
         "Eq. 4.1 is implemented exactly as printed (`f8::eq_4_1_a`, `f8::eq_4_1_b`), with the limits \
-         |u1| <= pi/2 rad/s and |u2| <= 0.05 rad/s (saturated; `LimitPolicy::Reject` errs instead), and flown by RK4 (steps <= 0.01 s, \
-         switch times on step boundaries) together with the earth kinematics of a coordinated, sideslip-free \
-         aircraft: vx = V cos(gamma) cos(psi), vy = V cos(gamma) sin(psi), altitude rate V sin(gamma), psi = x3, \
-         starting at 700 ft/s along x at 12,000 ft.\n\n\
+         |u1| <= pi/2 rad/s and |u2| <= 0.05 rad/s (saturated; `LimitPolicy::Reject` errs instead), and \
+         flown by RK4 (steps <= 0.01 s, switch times on step boundaries) together with the earth kinematics \
+         of a coordinated, sideslip-free aircraft: vx = V cos(gamma) cos(psi), vy = V cos(gamma) sin(psi), \
+         altitude rate V sin(gamma), psi = x3, starting at 700 ft/s along x at 12,000 ft.\n\n\
          **The units of Eq. 4.1 cannot all be physical at once.** The x5 row's -32.163 x6 is g times the pitch \
          angle, which needs x6 in radians and x5 in ft/s; but then the u2 column gives a pitch acceleration of \
          94.82 x 0.05 = 4.7 rad/s^2 (272 deg/s^2) and one 0.5 s pulse pitches the aircraft by about 2.9 rad; read \
          in degrees, the same numbers are a plausible 4.7 deg/s^2 and 2.9 deg. Likewise the text's start \
-         (\"all initial conditions zero except velocity\") can mean x5(0) = 700 ft/s (x5 the whole airspeed) or \
-         x5 a perturbation about 700 ft/s; only the second makes the start an equilibrium (under the first, the \
-         -0.083 x5 term decelerates the aircraft at 58 ft/s^2 with no thrust to balance it). Each reading is an \
-         `f8::Readings` option; the table flies the chapter's Figure 13 schedule under all 24 combinations.",
+         (\"all initial conditions zero except velocity\") can mean x5(0) = 700 ft/s (x5 the whole airspeed) or x5 a \
+         perturbation about 700 ft/s; only the second makes the start an equilibrium (under the first, the -0.083 x5 \
+         term decelerates the aircraft at 58 ft/s^2 with no thrust to balance it). Each reading is an `f8::Readings` \
+         option; the table flies the chapter's Figure 13 schedule under all 24 combinations.",
     );
     let report: Readings = REPORT_READING.parse().map_err(|e| anyhow!("{e}"))?;
     readings_table(&mut s)?;
@@ -116,17 +116,16 @@ fn readings_table(s: &mut Section) -> Result<()> {
     );
     let (miss, best) = best.context("no readings")?;
     s.text(format!(
-        "Where the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, 0 until 2.9 s, -0.05 for 0.5 s, 0 after) \
-         takes the attacker at 4.5 s under each reading. **No reading reproduces the chapter's intercept point \
-         (2,600 ft, 310 ft/s).** The closest is {best} (scaled miss {miss:.2}); the readings with x5 the \
-         whole airspeed and a small flight-path angle (angles in degrees with B on rad/s, any gamma, or \
-         radians with gamma = 0) all land within 80 ft and 95 ft/s of it. The perturbation readings with B on \
-         rad/s speed the aircraft up to 883 ft/s instead (its nose drops and -32.163 x6 accelerates it), and \
-         every reading with B on deg/s, or with radians and a pitching flight path, loops or dives it. The \
-         figures below use `{REPORT_READING}` (x5 whole airspeed, x5(0) = 700 ft/s, as the text's initial \
-         condition reads literally; angles in degrees, the only unit in which the u2 column gives plausible pitch motion; B on rad/s, the chapter's \
-         stated unit; gamma = pitch angle). The library's default reading is the consistent linearization \
-         (perturbation, radians) instead.",
+        "Where the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, 0 until 2.9 s, -0.05 for 0.5 s, 0 after) takes the \
+         attacker at 4.5 s under each reading. **No reading reproduces the chapter's intercept point (2,600 ft, 310 \
+         ft/s).** The closest is {best} (scaled miss {miss:.2}); the readings with x5 the whole airspeed and a small \
+         flight-path angle (angles in degrees with B on rad/s, any gamma, or radians with gamma = 0) all land within \
+         80 ft and 95 ft/s of it. The perturbation readings with B on rad/s speed the aircraft up to 883 ft/s instead \
+         (its nose drops and -32.163 x6 accelerates it), and every reading with B on deg/s, or with radians and a \
+         pitching flight path, loops or dives it. The figures below use `{REPORT_READING}` (x5 whole airspeed, x5(0) = \
+         700 ft/s, as the text's initial condition reads literally; angles in degrees, the only unit in which the u2 \
+         column gives plausible pitch motion; B on rad/s, the chapter's stated unit; gamma = pitch angle). The \
+         library's default reading is the consistent linearization (perturbation, radians) instead.",
     ));
     Ok(())
 }
@@ -168,13 +167,13 @@ fn phase_plane_figures(s: &mut Section, model: &F8Model) -> Result<()> {
         s.figure(
             id,
             &format!(
-                "Figure {number}. Phase-plane trajectories (earth x position, ft, against earth x velocity, ft/s) \
-                 over 5 s for u2 = {sign}0.05 rad/s during the first half second, then zero, then the opposite \
-                 pulse of 0.5 s at the switch time shown, reading `{REPORT_READING}`. Shaded: every (x, vx) the \
-                 attacker passes through within 5 s under any schedule of this class (second pulse of width \
-                 0 to 0.5 s starting anywhere in [0.5 s, 5 s]; the union over 4 widths x 46 switch times of the \
-                 image of the (switch time, time) grid, rasterized on 240 x 180 cells; it covers {:.0}% of the \
-                 plotted box). The thesis's target point is {} the shaded region.",
+                "Figure {number}. Phase-plane trajectories (earth x position, ft, against earth x velocity, ft/s) over \
+                 5 s for u2 = {sign}0.05 rad/s during the first half second, then zero, then the opposite pulse of 0.5 \
+                 s at the switch time shown, reading `{REPORT_READING}`. Shaded: every (x, vx) the attacker passes \
+                 through within 5 s under any schedule of this class (second pulse of width 0 to 0.5 s starting \
+                 anywhere in [0.5 s, 5 s]; the union over 4 widths x 46 switch times of the image of the (switch time, \
+                 time) grid, rasterized on 240 x 180 cells; it covers {:.0}% of the plotted box). The thesis's target \
+                 point is {} the shaded region.",
                 100.0 * raster.fill_fraction(),
                 if inside { "inside" } else { "outside" },
             ),
@@ -261,8 +260,8 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
     let (t_pass, vx_pass) = time_at_x(&flight, THESIS_TARGET.x).context("the attacker never reaches 2,600 ft")?;
     let config = switch_config()?;
     let why = format!(
-        "Under reading `{REPORT_READING}` the chapter's schedule leaves the attacker at ({:.0} ft, {:.0} ft/s) at \
-         4.5 s; no reading of Eq. 4.1 lands on (2,600 ft, 310 ft/s) (see the readings table).",
+        "Under reading `{REPORT_READING}` the chapter's schedule leaves the attacker at ({:.0} ft, {:.0} ft/s) at 4.5 \
+         s; no reading of Eq. 4.1 lands on (2,600 ft, 310 ft/s) (see the readings table).",
         reached.x, reached.vx
     );
     s.compare("ch4.fig13.x_at_intercept", "attacker x at 4.5 s, thesis schedule", "ft", 2600.0, reached.x, 50.0, &why);
@@ -310,10 +309,10 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
                 t1,
                 0.05,
                 &format!(
-                    "mintime's Levenberg-Marquardt on t1 and the intercept time tf with both pulses held at 0.5 s, \
-                     as in the chapter, started from t1 = 2.9 s, tf = 4.5 s; x and vx at tf imposed. The switch \
-                     comes {:.2} s earlier: under the chapter's switch this reading's attacker is still at {:.0} \
-                     ft/s at 4.5 s, and an earlier second pulse slows it sooner.",
+                    "mintime's Levenberg-Marquardt on t1 and the intercept time tf with both pulses held at 0.5 s, as \
+                     in the chapter, started from t1 = 2.9 s, tf = 4.5 s; x and vx at tf imposed. The switch comes \
+                     {:.2} s earlier: under the chapter's switch this reading's attacker is still at {:.0} ft/s at 4.5 \
+                     s, and an earlier second pulse slows it sooner.",
                     THESIS_SWITCH_TIME - t1,
                     reached.vx
                 ),
@@ -373,8 +372,8 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
         "s",
         f1,
         &format!(
-            "First pulse 0.5 s; t1 and the end t2 = {f2:.3} s of the second pulse free, tf = 4.5 s held; the \
-             second pulse then lasts {:.3} s; residual {:.1e}.",
+            "First pulse 0.5 s; t1 and the end t2 = {f2:.3} s of the second pulse free, tf = 4.5 s held; the second \
+             pulse then lasts {:.3} s; residual {:.1e}.",
             f2 - f1,
             fixed.residual
         ),
@@ -390,11 +389,11 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
     s.figure(
         "fig13",
         &format!(
-            "Figure 13. x-plane trajectories (earth x position, ft, against earth x velocity, ft/s) over 5 s, \
-             reading `{REPORT_READING}`: the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, zero until 2.9 s, \
-             -0.05 rad/s for 0.5 s, zero after) and the bang-off-bang schedules mintime finds to reach the \
-             chapter's point (2,600 ft, 310 ft/s): with the chapter's 0.5 s pulses (t1 and tf free), and at the \
-             chapter's 4.5 s (t1 and the second pulse's end free)."
+            "Figure 13. x-plane trajectories (earth x position, ft, against earth x velocity, ft/s) over 5 s, reading \
+             `{REPORT_READING}`: the chapter's schedule (u2 = +0.05 rad/s for 0.5 s, zero until 2.9 s, -0.05 rad/s for \
+             0.5 s, zero after) and the bang-off-bang schedules mintime finds to reach the chapter's point (2,600 ft, \
+             310 ft/s): with the chapter's 0.5 s pulses (t1 and tf free), and at the chapter's 4.5 s (t1 and the \
+             second pulse's end free)."
         ),
         svg,
     );
@@ -417,16 +416,16 @@ fn input_path(schedule: &Schedule, input: usize, scale: f64, until: f64) -> Vec<
 
 fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
     s.text(
-        "**Multi-switch minimum time with both inputs.** The chapter notes that the true minimum-time control \
-         of Eq. 4.1 is bang-bang with at most five switches, and keeps one switch in the x-plane. Target: the \
-         point the chapter's schedule actually reaches at 4.5 s under the reading, so the one-switch schedule \
-         (t1 = 2.9 s, tf = 4.5 s) is feasible by construction. mintime's continuation then lowers the final time \
-         on the twelve-state earth-augmented model with five switches per input (u2 through +0.05, 0, -0.05, 0, \
-         +0.05, 0 rad/s; u1 through 0, +pi/2, 0, -pi/2, ... or its mirror; zero arcs may shrink to nothing), \
-         from the one-switch schedule with the extra arcs of zero length (u1's at a fraction of the flight, \
-         either sign; the earliest result kept). The continuation is local, so the time is an upper \
-         bound on the true minimum. Done in the report reading and, for contrast, the library's default reading \
-         (perturbation, radians), where the roll input turns the aircraft by degrees per second.",
+        "**Multi-switch minimum time with both inputs.** The chapter notes that the true minimum-time control of Eq. \
+         4.1 is bang-bang with at most five switches, and keeps one switch in the x-plane. Target: the point the \
+         chapter's schedule actually reaches at 4.5 s under the reading, so the one-switch schedule (t1 = 2.9 s, tf = \
+         4.5 s) is feasible by construction. mintime's continuation then lowers the final time on the twelve-state \
+         earth-augmented model with five switches per input (u2 through +0.05, 0, -0.05, 0, +0.05, 0 rad/s; u1 through \
+         0, +pi/2, 0, -pi/2, ... or its mirror; zero arcs may shrink to nothing), from the one-switch schedule with \
+         the extra arcs of zero length (u1's at a fraction of the flight, either sign; the earliest result kept). The \
+         continuation is local, so the time is an upper bound on the true minimum. Done in the report reading and, for \
+         contrast, the library's default reading (perturbation, radians), where the roll input turns the aircraft by \
+         degrees per second.",
     );
     let config = switch_config()?;
     let cases = [
@@ -478,8 +477,8 @@ fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
             best.final_time,
             &format!(
                 "u1 switches {:?} s, u2 switches {:?} s (those before tf); residual {:.1e}; largest |alpha| \
-                 {alpha_max:.1} deg. Starts with u1's idle pulse at {roll_starts:?} of the flight (both signs) \
-                 ended between {:.3} s and {:.3} s.",
+                 {alpha_max:.1} deg. Starts with u1's idle pulse at {roll_starts:?} of the flight (both signs) ended \
+                 between {:.3} s and {:.3} s.",
                 round3(&best.switch_times[0]),
                 round3(&best.switch_times[1]),
                 best.residual,
@@ -502,9 +501,9 @@ fn minimum_time_section(s: &mut Section, model: &F8Model) -> Result<()> {
         s.figure(
             &format!("{}-schedules", prefix.replace(['.', '_'], "-")),
             &format!(
-                "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time \
-                 schedule with both inputs (intercept at {:.3} s; each drawn until its intercept), reading `{name}`; \
-                 u2 in rad/s, u1 divided by 30 to share the axis (its bound pi/2 rad/s plots as 0.052).",
+                "The chapter's one-switch schedule (intercept at {:.3} s) and the multi-switch minimum-time schedule \
+                 with both inputs (intercept at {:.3} s; each drawn until its intercept), reading `{name}`; u2 in \
+                 rad/s, u1 divided by 30 to share the axis (its bound pi/2 rad/s plots as 0.052).",
                 one.final_time, best.final_time
             ),
             plot::lines(&lp)?,
@@ -558,15 +557,14 @@ fn engagement_3d(s: &mut Section) -> Result<()> {
     let best = problem.minimize_time(&feasible, &config)?;
     let best = f8::chapter4::solved(&problem, &best.schedule)?;
     s.text(format!(
-        "**A three-dimensional engagement with the roll input** (library default reading: x5 perturbation, \
-         radians, so a roll command of pi/2 rad/s builds a yaw rate of 0.17 rad/s). The target flies straight \
-         and level at {speed} ft/s on a heading of 35 degrees; its track is placed through the point \
-         ({:.0} ft, {:.0} ft, {:.0} ft) that a reference schedule (roll right 0.6 s, left 0.3 s at 2 s, two \
-         0.03 s angle-of-attack-rate pulses) takes the attacker to at 4 s, so an intercept is known to exist. \
-         mintime matches the attacker's earth position to the target's (x, y and altitude at tf) with u1 \
-         bang-off-bang (+, 0, -, 0) and u2 through 0, -0.05, 0, +0.05 rad/s, first solving for a feasible \
-         schedule from roll pulses at 0 s and 2.5 s and an angle-of-attack pulse at 2 s (tf = 4.5 s guessed), \
-         then lowering tf.",
+        "**A three-dimensional engagement with the roll input** (library default reading: x5 perturbation, radians, so \
+         a roll command of pi/2 rad/s builds a yaw rate of 0.17 rad/s). The target flies straight and level at {speed} \
+         ft/s on a heading of 35 degrees; its track is placed through the point ({:.0} ft, {:.0} ft, {:.0} ft) that a \
+         reference schedule (roll right 0.6 s, left 0.3 s at 2 s, two 0.03 s angle-of-attack-rate pulses) takes the \
+         attacker to at 4 s, so an intercept is known to exist. mintime matches the attacker's earth position to the \
+         target's (x, y and altitude at tf) with u1 bang-off-bang (+, 0, -, 0) and u2 through 0, -0.05, 0, +0.05 \
+         rad/s, first solving for a feasible schedule from roll pulses at 0 s and 2.5 s and an angle-of-attack pulse \
+         at 2 s (tf = 4.5 s guessed), then lowering tf.",
         anchor[0], anchor[1], anchor[2]
     ));
     s.ours(
@@ -586,8 +584,8 @@ fn engagement_3d(s: &mut Section) -> Result<()> {
         "s",
         best.final_time,
         &format!(
-            "u1 switches {:?} s, u2 switches {:?} s; position residual {:.1e} ft. The reference schedule meets \
-             the target at 4 s.",
+            "u1 switches {:?} s, u2 switches {:?} s; position residual {:.1e} ft. The reference schedule meets the \
+             target at 4 s.",
             round3(&best.switch_times[0]),
             round3(&best.switch_times[1]),
             best.residual
@@ -648,19 +646,18 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
         "**Figure 14 and Eq. 4.2: does the deterministic control do as well under noise?** The x-plane of Eq. 4.1 \
          (reading `whole,deg,rad/s,level`, so that vx = V and the x-plane is exactly linear; u1 = 0) is written \
          relative to the target, (e_x, e_v) = (x - x_T, V - vx_T), with the pitch states and a constant state \
-         (`f8::stochastic`). Disturbance (our choice; the thesis states none): white noise on the velocity \
-         equation, an along-track gust acceleration of intensity {gust} ft^2/s^3. Target manifold (our \
-         choice): the ellipse (e_x / {a_ft} ft)^2 + (e_v / {b_fps} ft/s)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2), r = 1, rho0 = 1). \
-         Horizon {horizon} s, step {dt} s, exact (Van Loan) discretization, entry counted on the grid, \
-         {MC_SAMPLES} samples (seed {MC_SEED}) on common random numbers for every law, 95% Wilson intervals and \
-         Newcombe intervals for the paired differences. The deterministic control is the chapter-class \
-         schedule (0.5 s pulses, t1 and tf from mintime) that meets the target exactly without noise; the \
-         Riccati controls are u_K of Eq. 3.6 with U = 1, K over {K_GRID:?}, unconstrained (stochreg's engine \
-         is linear), so their noise-free peak |u2| is shown against the 0.05 rad/s limit. Two readings of the \
-         target: the fixed x-plane point (2,600 ft, 310 ft/s), and a target aircraft flying at 310 ft/s that \
-         is at 2,600 ft at 4.5 s. Eq. 4.2 itself (the state-plus-time cost over bang-bang controls) has no \
-         solver in mintime or stochreg; its K -> infinity member is the minimum-time deterministic control, \
-         the one evaluated here.",
+         (`f8::stochastic`). Disturbance (our choice; the thesis states none): white noise on the velocity equation, \
+         an along-track gust acceleration of intensity {gust} ft^2/s^3. Target manifold (our choice): the ellipse (e_x \
+         / {a_ft} ft)^2 + (e_v / {b_fps} ft/s)^2 <= 1 (a-tilde^-1 = diag(1/a^2, 1/b^2), r = 1, rho0 = 1). Horizon \
+         {horizon} s, step {dt} s, exact (Van Loan) discretization, entry counted on the grid, {MC_SAMPLES} samples \
+         (seed {MC_SEED}) on common random numbers for every law, 95% Wilson intervals and Newcombe intervals for the \
+         paired differences. The deterministic control is the chapter-class schedule (0.5 s pulses, t1 and tf from \
+         mintime) that meets the target exactly without noise; the Riccati controls are u_K of Eq. 3.6 with U = 1, K \
+         over {K_GRID:?}, unconstrained (stochreg's engine is linear), so their noise-free peak |u2| is shown against \
+         the 0.05 rad/s limit. Two readings of the target: the fixed x-plane point (2,600 ft, 310 ft/s), and a target \
+         aircraft flying at 310 ft/s that is at 2,600 ft at 4.5 s. Eq. 4.2 itself (the state-plus-time cost over \
+         bang-bang controls) has no solver in mintime or stochreg; its K -> infinity member is the minimum-time \
+         deterministic control, the one evaluated here.",
     ));
     let config_mintime = switch_config()?;
     let mc = McConfig::new(MC_SAMPLES, MC_SEED, Target::new(1.0, 1.0, Metric::Distance)?)?;
@@ -753,8 +750,8 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
             "count",
             better as f64,
             &format!(
-                "Of {} K; {better_admissible} of them with admissible noise-free controls (|u2| <= 0.05 rad/s). \
-                 The chapter's conclusion (the deterministic control is as good) fails wherever this counts.",
+                "Of {} K; {better_admissible} of them with admissible noise-free controls (|u2| <= 0.05 rad/s). The \
+                 chapter's conclusion (the deterministic control is as good) fails wherever this counts.",
                 K_GRID.len()
             ),
         );
@@ -762,9 +759,9 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
         let cov = covariances(&laws[0]);
         let at = ((THESIS_INTERCEPT_TIME / dt).round() as usize).min(cov.len() - 1);
         summary.push(format!(
-            "{label}: deterministic P = {:.3} (gust spread at 4.5 s under it: {:.0} ft, {:.0} ft/s); Riccati \
-             controls significantly better for {better} of {} K, {better_admissible} of them admissible; \
-             significantly worse for {worse} ({worse_admissible} admissible)",
+            "{label}: deterministic P = {:.3} (gust spread at 4.5 s under it: {:.0} ft, {:.0} ft/s); Riccati controls \
+             significantly better for {better} of {} K, {better_admissible} of them admissible; significantly worse \
+             for {worse} ({worse_admissible} admissible)",
             det_p.estimate,
             cov[at][(0, 0)].sqrt(),
             cov[at][(1, 1)].sqrt(),
@@ -816,17 +813,17 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
         }
     }
     s.text(format!(
-        "**The chapter's conclusion tested.** {}. {} The Riccati class trades the distance to the target \
-         against control energy rather than aiming at the manifold. These are statements about our choice of \
-         noise, manifold and horizon, which the thesis does not give.",
+        "**The chapter's conclusion tested.** {}. {} The Riccati class trades the distance to the target against \
+         control energy rather than aiming at the manifold. These are statements about our choice of noise, manifold \
+         and horizon, which the thesis does not give.",
         summary.join("; "),
         if admissible_never_better {
-            "No admissible Riccati control (noise-free peak |u2| <= 0.05 rad/s) enters significantly more often \
-             than the deterministic minimum-time schedule, in either reading: this supports the chapter's \
-             conclusion; only gains whose command exceeds the limit many times over beat it."
+            "No admissible Riccati control (noise-free peak |u2| <= 0.05 rad/s) enters significantly more often than \
+             the deterministic minimum-time schedule, in either reading: this supports the chapter's conclusion; only \
+             gains whose command exceeds the limit many times over beat it."
         } else {
-            "Some admissible Riccati control enters significantly more often than the deterministic schedule: \
-             the chapter's conclusion fails there."
+            "Some admissible Riccati control enters significantly more often than the deterministic schedule: the \
+             chapter's conclusion fails there."
         }
     ));
     let mut lp = plot::LinePlot::new("Probability of entering the target manifold", "log10 K", "P(enter)");
@@ -836,10 +833,10 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
     s.figure(
         "ch4-fig14-probability",
         &format!(
-            "Probability of entering the target manifold (ellipse {a_ft} ft by {b_fps} ft/s) within {horizon} s \
-             under a gust of intensity {gust} ft^2/s^3: the Riccati controls u_K against K (solid) and the \
-             deterministic chapter-class schedule (dashed), for the fixed-point and the moving-target \
-             readings; {MC_SAMPLES} common-random-number samples (95% intervals in the tables)."
+            "Probability of entering the target manifold (ellipse {a_ft} ft by {b_fps} ft/s) within {horizon} s under \
+             a gust of intensity {gust} ft^2/s^3: the Riccati controls u_K against K (solid) and the deterministic \
+             chapter-class schedule (dashed), for the fixed-point and the moving-target readings; {MC_SAMPLES} \
+             common-random-number samples (95% intervals in the tables)."
         ),
         plot::lines(&lp)?,
     );
@@ -853,9 +850,9 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
     lp.legend = SeriesLabelPosition::UpperRight;
     s.figure(
         "fig14",
-        "Figure 14. The target-relative x-plane (fixed-point reading): the deterministic minimum-time \
-         (chapter-class) mean path (heavy), its 2-sigma spread under the gust where it passes closest to the \
-         target point, the target manifold about z, and the mean paths of two Riccati controls.",
+        "Figure 14. The target-relative x-plane (fixed-point reading): the deterministic minimum-time (chapter-class) \
+         mean path (heavy), its 2-sigma spread under the gust where it passes closest to the target point, the target \
+         manifold about z, and the mean paths of two Riccati controls.",
         plot::lines(&lp)?,
     );
     Ok(())
