@@ -354,6 +354,29 @@ fn figure_13(s: &mut Section, model: &F8Model) -> Result<()> {
         ),
         Err(e) => return Err(anyhow!("{e}")),
     }
+    // The other reading of the target: an aircraft flying at 310 ft/s that is at 2,600 ft at 4.5 s.
+    let motion = TargetMotion::ConstantVelocity { at_time: THESIS_INTERCEPT_TIME };
+    let moving = pulse_intercept(
+        model,
+        THESIS_TARGET,
+        motion,
+        PulseFreedom::ChapterPulses,
+        THESIS_INTERCEPT_TIME,
+        &config,
+        STEP,
+    )?;
+    let met = motion.at(THESIS_TARGET, moving.final_time);
+    s.ours(
+        "ch4.fig13.moving_target_switch_time",
+        "switch time t1 meeting a target flying at 310 ft/s (at 2,600 ft at 4.5 s), 0.5 s pulses (mintime)",
+        "s",
+        moving.switch_times[1].get(1).copied().context("no switch time")?,
+        &format!(
+            "The target reading of Chapter II (attacker matches the target's position and velocity): intercept \
+             at {:.3} s at ({:.0} ft, {:.0} ft/s); residual {:.1e}.",
+            moving.final_time, met.x, met.vx, moving.residual
+        ),
+    );
     // The chapter's intercept time kept: t1 and the end of the second pulse free.
     let fixed = pulse_intercept(
         model,
