@@ -2,6 +2,8 @@
 //!
 //! One dispatch `match` below; each command lives in its own module.
 
+mod bench;
+mod engage;
 mod plot;
 mod report;
 mod reproduce;
@@ -9,7 +11,7 @@ mod reproduce;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <reproduce [--check] [--quiet]>";
+const USAGE: &str = "usage: cargo xtask <reproduce [--check] [--quiet] | bench [--json] [--peers] | engage SCENARIO.toml [--plot FILE.svg]>";
 
 /// The workspace root: the parent of this crate's manifest directory.
 fn project_root() -> PathBuf {
@@ -41,6 +43,23 @@ fn main() -> ExitCode {
             }
             reproduce::run(&project_root(), check, quiet)
         }
+        "bench" => {
+            let mut options = bench::BenchOptions { json: false, peers: false };
+            for flag in rest {
+                match flag.as_str() {
+                    "--json" => options.json = true,
+                    "--peers" => options.peers = true,
+                    other => return usage_error(&format!("unknown flag `{other}` for bench")),
+                }
+            }
+            bench::run(&project_root(), &options)
+        }
+        "engage" => return engage::run(&project_root(), rest),
+        // Internal: the child process whose peak memory `bench` measures.
+        "bench-child-mc" => match rest {
+            [samples] => bench::child_mc_rss(samples),
+            _ => return usage_error("bench-child-mc takes one argument, the sample count"),
+        },
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

@@ -92,7 +92,7 @@ impl Section {
         }
     }
 
-    #[allow(dead_code)] // Used by the chapter sections; the foundation section has no thesis numbers.
+    #[allow(clippy::too_many_arguments)] // One argument per field of a report row, in the row's order.
     /// A quantity the thesis gives: `agrees` when |ours - paper| <= tolerance
     /// (absolute, in `unit`), otherwise `differs`, which then needs a note.
     pub(crate) fn compare(

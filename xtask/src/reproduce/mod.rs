@@ -7,6 +7,8 @@
 mod ch2;
 mod ch3;
 mod ch4;
+mod director;
+mod kolmogorov;
 mod lti_section;
 
 use std::path::Path;
@@ -30,8 +32,14 @@ form is [`report.json`](report.json).\n";
 type SectionFn = fn(&Context) -> Result<Section>;
 
 /// The sections, in report order.
-const SECTIONS: [(&str, SectionFn); 4] =
-    [("lti", lti_section::run), ("ch2", ch2::run), ("ch3", ch3::run), ("ch4", ch4::run)];
+const SECTIONS: [(&str, SectionFn); 6] = [
+    ("lti", lti_section::run),
+    ("ch2", ch2::run),
+    ("ch3", ch3::run),
+    ("ch3-kolmogorov", kolmogorov::run),
+    ("ch4", ch4::run),
+    ("director", director::run),
+];
 
 /// Runs every section and writes (or checks) `docs/reproduce/`.
 ///
