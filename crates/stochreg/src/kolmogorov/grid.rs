@@ -24,12 +24,7 @@ impl PolarGridConfig {
     /// grid (8 radial cells to the point, 32 around, 2 substeps), with the far
     /// boundary at `far_radius`.
     pub fn refined(level: usize, far_radius: f64) -> Self {
-        Self {
-            radial_cells_to_point: 8 * level,
-            angular_cells: 32 * level,
-            far_radius,
-            substeps: 2 * level,
-        }
+        Self { radial_cells_to_point: 8 * level, angular_cells: 32 * level, far_radius, substeps: 2 * level }
     }
 }
 

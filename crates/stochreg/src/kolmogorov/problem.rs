@@ -57,7 +57,11 @@ impl HittingProblem {
         }
         for a in &drift {
             if let Some(v) = a.iter().find(|v| !v.is_finite()) {
-                return Err(Error::InvalidParameter { what: "closed-loop drift entry", value: *v, reason: "must be finite" });
+                return Err(Error::InvalidParameter {
+                    what: "closed-loop drift entry",
+                    value: *v,
+                    reason: "must be finite",
+                });
             }
         }
         lti::symmetric_psd("diffusion Q", &diffusion)?;

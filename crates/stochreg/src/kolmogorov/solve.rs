@@ -93,11 +93,16 @@ impl Factor {
         };
         let mut numeric = NumericLu::new();
         // Sequential on purpose: the result must not depend on the thread count.
-        let mut buffer =
-            MemBuffer::try_new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()))
-                .map_err(sparse_error)?;
+        let mut buffer = MemBuffer::try_new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()))
+            .map_err(sparse_error)?;
         symbolic
-            .factorize_numeric_lu(&mut numeric, matrix.as_ref(), Par::Seq, MemStack::new(&mut buffer), Default::default())
+            .factorize_numeric_lu(
+                &mut numeric,
+                matrix.as_ref(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                Default::default(),
+            )
             .map_err(sparse_error)?;
         let solve_buffer =
             MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq)).map_err(sparse_error)?;
@@ -228,8 +233,8 @@ mod tests {
         let x0 = Vector2::new(0.8, 0.6);
         let cfg = PolarGridConfig { radial_cells_to_point: 24, angular_cells: 96, far_radius: 5.0, substeps: 4 };
         let p1 = HittingProblem::new(0.0, 0.1, vec![a; 10], q, 0.3).unwrap();
-        let p2 = HittingProblem::new(0.0, 0.1, vec![rot * a * rot.transpose(); 10], rot * q * rot.transpose(), 0.3)
-            .unwrap();
+        let p2 =
+            HittingProblem::new(0.0, 0.1, vec![rot * a * rot.transpose(); 10], rot * q * rot.transpose(), 0.3).unwrap();
         let u1 = solve_hitting_probability(&p1, &cfg, &x0).unwrap().at_aligned_point();
         let u2 = solve_hitting_probability(&p2, &cfg, &(rot * x0)).unwrap().at_aligned_point();
         assert!(u1 > 0.05 && u1 < 0.95, "a non-trivial probability: {u1}");
