@@ -191,6 +191,16 @@ pub(crate) fn run(root: &Path, options: &BenchOptions) -> Result<()> {
         String::new(),
     ));
 
+    // The full F-8 multi-switch minimum-time solve of Chapter IV (library
+    // default reading, five switches per input, one roll start), as in the report.
+    let f8_seconds = f8_multiswitch_seconds()?;
+    figures.insert("f8_multiswitch_ms".into(), json!(f8_seconds * 1e3));
+    rows.push((
+        "F-8 multi-switch minimum time (12 states, 2 inputs, 5 switches each)".into(),
+        format!("{:.0} ms per solve", f8_seconds * 1e3),
+        "median of 3".into(),
+    ));
+
     if options.peers {
         run_peers(root, &mut figures, &mut rows, mc_rate, fig5_s, fig5_error)?;
     }
@@ -257,6 +267,37 @@ fn run_peers(
         }
     }
     Ok(())
+}
+
+/// Median seconds of the Chapter IV multi-switch solve (`f8::chapter4::minimum_time`)
+/// from the chapter's one-switch schedule, in the library's default reading.
+fn f8_multiswitch_seconds() -> Result<f64> {
+    use f8::chapter4::{
+        PulseFreedom, THESIS_INTERCEPT_TIME, TargetMotion, minimum_time, pulse_intercept, thesis_schedule,
+    };
+    let model = f8::F8Model::thesis(f8::Readings::default());
+    let step = 0.02;
+    let config = mintime::SwitchConfig::new(1e-6, 40, 60, 1e-3, 1e-6)?;
+    let flight = f8::fly(&model, &thesis_schedule(&model), 5.0, step)?;
+    let reached = flight.at(THESIS_INTERCEPT_TIME);
+    let target = f8::PhasePoint { x: reached.position[0], vx: reached.velocity[0] };
+    let one = pulse_intercept(
+        &model,
+        target,
+        TargetMotion::Fixed,
+        PulseFreedom::ChapterPulses,
+        THESIS_INTERCEPT_TIME,
+        &config,
+        step,
+    )?;
+    let mut last = Ok(());
+    let seconds = median_seconds_of_runs(3, || {
+        if let Err(e) = minimum_time(&model, target, &one, 5, &[0.5], &config, step) {
+            last = Err(e);
+        }
+    });
+    last?;
+    Ok(seconds)
 }
 
 /// Our algebraic Riccati solver on CAREX 1 and 2: (median microseconds, max error).

@@ -178,9 +178,26 @@ pub(crate) fn run(ctx: &Context) -> Result<Section> {
         heatmap(&field)?,
     );
 
+    // The criterion bench's configuration (thesis grid, level 2, four steps per
+    // interval) against level 4 on the same problem: its accuracy.
+    let thesis_reg = chapter3::regulator(chapter3::THESIS_STEP)?;
+    let thesis_p60 = problem(&thesis_reg, 60.0)?;
+    let bench_value = solve_at(&thesis_p60, &grid(2, FAR_RADIUS, 4))?.at_aligned_point();
+    let reference = solve_at(&thesis_p60, &grid(4, FAR_RADIUS, 4))?.at_aligned_point();
+    s.ours(
+        "ch3.kolmogorov.bench_config_error",
+        "difference between the bench configuration (level 2) and level 4, thesis 0.1 s gain grid, K = 60",
+        "1",
+        (bench_value - reference).abs(),
+        &format!(
+            "the bench (`cargo bench -p stochreg --bench kolmogorov`) solves this problem at level 2: P = {bench_value:.5}; \
+             level 4 gives {reference:.5}"
+        ),
+    );
+
     // J(u_K) against K with the exact probability, for the thesis's controller:
     // gains on the 0.1 s grid (converged Riccati values there) held over each step.
-    let reg = chapter3::regulator(chapter3::THESIS_STEP)?;
+    let reg = thesis_reg;
     let j_of = |k: f64| -> Result<(f64, f64, f64)> {
         let p = solve_at(&problem(&reg, k)?, &grid(2, FAR_RADIUS, 4))?.at_aligned_point();
         let e = energy(&reg, k, EnergyMethod::Thesis)?.get(EnergyForm::KTimesV);
