@@ -160,8 +160,9 @@ impl PitchPlant {
     /// (Figures 4 and 6(c); the origin case is x1 = -x2/a + sgn(x2)(k/a^2) ln(1 + a|x2|/k)).
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`] for a non-finite target or span, [`Error::InvalidParameter`]
-    /// for a negative span or fewer than 2 samples.
+    /// [`Error::NonFiniteValue`] for a non-finite target or span, or a curve sample that
+    /// overflows (a huge span, or torques so large against the inertia that Tmax/J is not
+    /// finite); [`Error::InvalidParameter`] for a negative span or fewer than 2 samples.
     pub fn switching_curve(&self, target: &Vector2<f64>, span: f64, samples: usize) -> Result<[Vec<Vector2<f64>>; 2]> {
         finite_state("target", target)?;
         finite("span", span)?;
@@ -178,7 +179,12 @@ impl PitchPlant {
         let branch = |bang| {
             (0..samples).map(|k| self.arc(target, bang, -span * k as f64 / (samples - 1) as f64)).collect::<Vec<_>>()
         };
-        Ok([branch(Bang::Max), branch(Bang::Min)])
+        let branches = [branch(Bang::Max), branch(Bang::Min)];
+        // An overflowing backward arc (huge span, or Tmax/J beyond f64) is reported, not returned.
+        if let Some(v) = branches.iter().flatten().flat_map(|x| x.iter()).find(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteValue { what: "switching curve sample", value: *v });
+        }
+        Ok(branches)
     }
 }
 
@@ -437,6 +443,17 @@ impl<'a> TwoArc<'a> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn switching_curve_overflow_is_an_error() {
+        // Found by the adversarial suite: Tmin/J = -1e300 / 5.6e-309 overflows to -inf.
+        let p = PitchPlant::new(5.562684646268003e-309, 0.0, -1e300, 0.0).unwrap();
+        let r = p.switching_curve(&Vector2::zeros(), 0.0, 2);
+        assert!(matches!(r, Err(Error::NonFiniteValue { what: "switching curve sample", .. })), "{r:?}");
+        // A huge span on a damped plant overflows e^{a span}.
+        let damped = PitchPlant::new(1.0, 1.0, -1.0, 1.0).unwrap();
+        assert!(damped.switching_curve(&Vector2::zeros(), 1e300, 3).is_err());
+    }
 
     fn solve(p: &PitchPlant, x0: (f64, f64), xf: (f64, f64)) -> MinTimeSolution {
         p.min_time(&Vector2::new(x0.0, x0.1), &Vector2::new(xf.0, xf.1), &MinTimeConfig::default()).unwrap()

@@ -71,6 +71,14 @@ impl<const N: usize, const M: usize> Dynamics<N, M> {
             Dynamics::Linear(s) => Ok(s.discretize(span)?.step(x, u)),
             Dynamics::Nonlinear { rhs, max_step } => {
                 let steps = (span / max_step).ceil().max(1.0);
+                // A subnormal step or a huge span would loop without bound: refuse it.
+                if steps > MAX_RK4_STEPS {
+                    return Err(Error::InvalidParameter {
+                        what: "RK4 steps per arc (span / max_step)",
+                        value: steps,
+                        reason: "must be at most 1e7",
+                    });
+                }
                 let dt = span / steps;
                 let mut f = |t: f64, x: &SVector<f64, N>| rhs(t, x, u);
                 let mut x = *x;
@@ -90,6 +98,9 @@ impl<const N: usize, const M: usize> Dynamics<N, M> {
         }
     }
 }
+
+/// The most RK4 steps one arc (or samples one trajectory) may take: bounds the work of any call.
+const MAX_RK4_STEPS: f64 = 1e7;
 
 /// One bounded input: its bounds, the levels it steps through (one more than
 /// its switches), and which inter-switch durations are frozen.
@@ -448,7 +459,8 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// The state at the final time under `schedule`.
     ///
     /// # Errors
-    /// [`SwitchingProblem::validate`]'s errors; integration failures.
+    /// [`SwitchingProblem::validate`]'s errors; integration failures ([`lti::Error::Diverged`]);
+    /// [`Error::InvalidParameter`] when an arc would need more than 1e7 RK4 steps.
     pub fn terminal_state(&self, schedule: &Schedule<M>) -> Result<SVector<f64, N>> {
         self.validate(schedule)?;
         self.propagate_to(schedule, schedule.final_time, |_, _| ())
@@ -482,14 +494,23 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// The state sampled every `dt` seconds (plus every switch) from t0 to tf, for plots.
     ///
     /// # Errors
-    /// As [`SwitchingProblem::terminal_state`], and [`Error::InvalidParameter`] for a bad `dt`.
+    /// As [`SwitchingProblem::terminal_state`], and [`Error::InvalidParameter`] for a bad `dt`
+    /// or more than 1e7 samples.
     pub fn trajectory(&self, schedule: &Schedule<M>, dt: f64) -> Result<Vec<(f64, SVector<f64, N>)>> {
         self.validate(schedule)?;
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::InvalidParameter { what: "dt", value: dt, reason: "must be positive and finite" });
         }
         let mut times: Vec<f64> = self.events(schedule).into_iter().map(|e| e.0).collect();
-        let steps = ((schedule.final_time - self.t0) / dt).ceil() as usize;
+        let steps = ((schedule.final_time - self.t0) / dt).ceil();
+        if steps > MAX_RK4_STEPS {
+            return Err(Error::InvalidParameter {
+                what: "trajectory samples ((tf - t0) / dt)",
+                value: steps,
+                reason: "must be at most 1e7",
+            });
+        }
+        let steps = steps as usize;
         times.extend((0..=steps).map(|k| (self.t0 + dt * k as f64).min(schedule.final_time)));
         times.sort_by(f64::total_cmp);
         times.dedup();

@@ -3,6 +3,7 @@
 // Test helpers outside #[test] functions unwrap known-good constructions too.
 #![allow(clippy::unwrap_used)]
 
+mod adversarial;
 mod bad_input;
 mod fixed;
 mod intercept;
