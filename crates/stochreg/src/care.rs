@@ -75,7 +75,12 @@ pub fn solve_lyapunov(f: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>
         return Err(Error::Singular { what: "Lyapunov Kronecker system" });
     }
     let x = DMatrix::from_fn(n, n, |r, c| x[(r + c * n, 0)]);
-    Ok((&x + x.transpose()) * 0.5)
+    // Symmetrize by halves: (x + x^T) / 2 overflows for entries near f64::MAX.
+    let x = &x * 0.5 + x.transpose() * 0.5;
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Singular { what: "Lyapunov Kronecker system" });
+    }
+    Ok(x)
 }
 
 /// Spectral abscissa (largest real part of an eigenvalue).

@@ -255,17 +255,27 @@ pub fn paired_difference(both: u64, only_a: u64, only_b: u64, trials: u64, level
 /// The normal (central limit) interval for a mean from its sum and sum of squares.
 ///
 /// # Errors
-/// Zero count, a bad level.
+/// Zero count, a bad level; [`Error::InvalidParameter`] for a non-finite sum or sum of
+/// squares, or an interval that overflows.
 pub fn mean_interval(sum: f64, sumsq: f64, count: u64, level: f64) -> Result<Interval> {
     if count == 0 {
         return Err(Error::InvalidCount { what: "count", value: 0, reason: "must be >= 1" });
+    }
+    for (what, value) in [("sum", sum), ("sum of squares", sumsq)] {
+        if !value.is_finite() {
+            return Err(Error::InvalidParameter { what, value, reason: "must be finite" });
+        }
     }
     let z = normal_quantile_two_sided(level)?;
     let n = count as f64;
     let mean = sum / n;
     let var = if count > 1 { ((sumsq - n * mean * mean) / (n - 1.0)).max(0.0) } else { 0.0 };
     let half = z * (var / n).sqrt();
-    Ok(Interval { estimate: mean, lower: mean - half, upper: mean + half })
+    let (lower, upper) = (mean - half, mean + half);
+    if !(lower.is_finite() && upper.is_finite()) {
+        return Err(Error::InvalidParameter { what: "mean interval bound", value: upper, reason: "overflows" });
+    }
+    Ok(Interval { estimate: mean, lower, upper })
 }
 
 #[cfg(test)]

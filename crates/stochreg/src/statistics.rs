@@ -96,8 +96,25 @@ impl EmpiricalCurve {
 /// Least-squares parabola through points with optional weights.
 ///
 /// # Errors
-/// [`Error::Singular`] if fewer than three distinct abscissae are given.
+/// [`Error::Singular`] if fewer than three distinct abscissae are given;
+/// [`Error::DimensionMismatch`] if the weights are not one per point;
+/// [`Error::InvalidParameter`] for a non-finite point or a negative or non-finite weight.
 pub fn fit_parabola(points: &[(f64, f64)], weights: Option<&[f64]>) -> Result<Parabola> {
+    if let Some(w) = weights
+        && w.len() != points.len()
+    {
+        return Err(Error::DimensionMismatch { what: "parabola weights", expected: points.len(), found: w.len() });
+    }
+    if let Some(bad) = points.iter().flat_map(|p| [p.0, p.1]).find(|v| !v.is_finite()) {
+        return Err(Error::InvalidParameter { what: "parabola point", value: bad, reason: "must be finite" });
+    }
+    if let Some(bad) = weights.unwrap_or(&[]).iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+        return Err(Error::InvalidParameter {
+            what: "parabola weight",
+            value: *bad,
+            reason: "must be finite and >= 0",
+        });
+    }
     let mut distinct: Vec<f64> = points.iter().map(|p| p.0).collect();
     distinct.sort_by(f64::total_cmp);
     distinct.dedup();

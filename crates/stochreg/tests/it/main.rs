@@ -1,6 +1,7 @@
 //! Integration tests of `stochreg`: Riccati against the algebraic solution, the
 //! Monte Carlo engine against closed forms, reproducibility, energy and bad input.
 
+mod adversarial;
 mod bad_input;
 mod energy;
 mod engine;
