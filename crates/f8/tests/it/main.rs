@@ -1,6 +1,7 @@
 //! Integration tests of the `f8` crate: kinematics against hand-computed
 //! flights, the linear model against `lti`'s exact response, invariants.
 
+mod adversarial;
 mod chapter4;
 mod errors;
 mod kinematics;
