@@ -1,5 +1,6 @@
 //! Integration tests of the `director` crate, one binary with modules.
 
+mod adversarial;
 mod delay;
 mod engagement;
 mod kalman;
