@@ -140,6 +140,8 @@ pub fn solve_hitting_probability(
     let half = 0.5 * tau;
     // u(x, tf) = 0 outside the target.
     let mut u = Mat::<f64>::zeros(n, 1);
+    // Buffers reused by every Crank-Nicolson step (no allocation inside the time loop).
+    let mut current = vec![0.0; n];
     let mut scratch = vec![0.0; n];
     let mut symbolic: Option<SymbolicLu<usize>> = None;
     for (k, a) in problem.drift().iter().enumerate().rev() {
@@ -159,7 +161,9 @@ pub fn solve_hitting_probability(
             remaining -= 2;
         }
         for _ in 0..remaining {
-            let current: Vec<f64> = (0..n).map(|i| u[(i, 0)]).collect();
+            for (i, c) in current.iter_mut().enumerate() {
+                *c = u[(i, 0)];
+            }
             generator.apply_explicit(&current, half, tau, &mut scratch);
             for i in 0..n {
                 u[(i, 0)] = scratch[i];
