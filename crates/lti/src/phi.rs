@@ -49,14 +49,22 @@ fn series_phi2(z: f64) -> f64 {
     let mut sum = 0.0;
     for k in (0..18).rev() {
         // Coefficient of z^k is 1/(k + 2)!.
-        sum = sum * z + inv_factorial(k + 2);
+        sum = sum * z + INV_FACTORIAL[k + 2];
     }
     sum
 }
 
-fn inv_factorial(n: usize) -> f64 {
-    (1..=n).fold(1.0, |acc, k| acc / k as f64)
-}
+/// 1/n! for n = 0..=19, each by repeated division (1/1)/2/.../n, at compile time
+/// (the series sits in the intercept solver's inner loop).
+const INV_FACTORIAL: [f64; 20] = {
+    let mut table = [1.0; 20];
+    let mut n = 1;
+    while n < 20 {
+        table[n] = table[n - 1] / n as f64;
+        n += 1;
+    }
+    table
+};
 
 #[cfg(test)]
 mod tests {

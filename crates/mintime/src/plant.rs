@@ -157,15 +157,22 @@ impl PitchPlant {
     /// Returns infinity for a e >= 1 and NaN for e < 0.
     #[inline]
     pub(crate) fn rate_integral_inverse(&self, e: f64) -> f64 {
-        let z = self.decay_rate() * e;
-        if z >= 1.0 {
-            f64::INFINITY
-        } else if z.abs() < 1e-8 {
-            // -ln(1 - z)/z = 1 + z/2 + z^2/3 + ...
-            e * (1.0 + z * (0.5 + z / 3.0))
-        } else {
-            -(-z).ln_1p() / self.decay_rate()
-        }
+        rate_integral_inverse(self.decay_rate(), e)
+    }
+}
+
+/// [`PitchPlant::rate_integral_inverse`] for the decay rate `a` (for callers that
+/// hold a = B/J, saving its division).
+#[inline]
+pub(crate) fn rate_integral_inverse(a: f64, e: f64) -> f64 {
+    let z = a * e;
+    if z >= 1.0 {
+        f64::INFINITY
+    } else if z.abs() < 1e-8 {
+        // -ln(1 - z)/z = 1 + z/2 + z^2/3 + ...
+        e * (1.0 + z * (0.5 + z / 3.0))
+    } else {
+        -(-z).ln_1p() / a
     }
 }
 

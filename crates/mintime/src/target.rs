@@ -110,6 +110,8 @@ pub struct SampledTarget {
     piece_rates: Vec<[Vector2<f64>; 3]>,
     /// Per piece, componentwise lower and upper bounds of p' over the piece.
     piece_box: Vec<[Vector2<f64>; 2]>,
+    /// Pieces per second on average: the first guess of [`SampledTarget::piece`].
+    pieces_per_second: f64,
 }
 
 impl SampledTarget {
@@ -156,8 +158,16 @@ impl SampledTarget {
             finite("target sample", y[0])?;
             finite("target sample", y[1])?;
         }
-        let mut s =
-            Self { times, states, rates, piece_speed: Vec::new(), piece_rates: Vec::new(), piece_box: Vec::new() };
+        let pieces_per_second = (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]);
+        let mut s = Self {
+            times,
+            states,
+            rates,
+            piece_speed: Vec::new(),
+            piece_rates: Vec::new(),
+            piece_box: Vec::new(),
+            pieces_per_second,
+        };
         s.piece_rates = (0..s.times.len() - 1).map(|k| s.piece_rate(k)).collect();
         s.piece_box = (0..s.times.len() - 1).map(|k| s.piece_range(k)).collect();
         s.piece_speed = s.piece_box.iter().map(|[lo, hi]| lo.abs().sup(&hi.abs()).norm()).collect();
@@ -175,9 +185,21 @@ impl SampledTarget {
     }
 
     /// Index of the piece containing t (clamped to the table).
+    #[inline]
     fn piece(&self, t: f64) -> usize {
-        let k = self.times.partition_point(|&s| s <= t);
-        k.saturating_sub(1).min(self.times.len() - 2)
+        // The number k of sample times <= t, found from a guess for a (nearly) uniform
+        // grid by walking: the same k as a binary search (`partition_point`), and
+        // O(1) on the uniform grids of `ode_target`. A NaN guess casts to 0.
+        let times = &self.times;
+        let n = times.len();
+        let mut k = (((t - times[0]) * self.pieces_per_second) as usize).min(n);
+        while k < n && times[k] <= t {
+            k += 1;
+        }
+        while k > 0 && times[k - 1] > t {
+            k -= 1;
+        }
+        k.saturating_sub(1).min(n - 2)
     }
 
     /// min of lambda . p'(t) over the part of piece k inside [start, end].
@@ -262,18 +284,30 @@ impl Target for SampledTarget {
     }
 
     fn rate_lower_bound(&self, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
-        let (first, last) = (self.piece(start), self.piece(end));
+        let first = self.piece(start);
+        let last = if end == start { first } else { self.piece(end) };
         // Exact on the partly covered end pieces; the precomputed box of p' on the
         // pieces in between (a slightly looser bound, far cheaper).
         let mut low = self.partial_piece_minimum(first, lambda, start, end);
         if last != first {
             low = low.min(self.partial_piece_minimum(last, lambda, start, end));
         }
-        for [lo, hi] in &self.piece_box[(first + 1).min(last)..last] {
-            let m = (lambda[0] * lo[0]).min(lambda[0] * hi[0]) + (lambda[1] * lo[1]).min(lambda[1] * hi[1]);
-            low = low.min(m);
+        // min(l lo, l hi) is l lo for l >= 0 and l hi otherwise (rounding is monotone).
+        let (i0, i1) = (usize::from(lambda[0] < 0.0), usize::from(lambda[1] < 0.0));
+        let m = |corners: &[Vector2<f64>; 2]| lambda[0] * corners[i0][0] + lambda[1] * corners[i1][1];
+        // Four independent running minima (min is exact, so the order does not matter).
+        let boxes = &self.piece_box[(first + 1).min(last)..last];
+        let mut chunks = boxes.chunks_exact(4);
+        let mut lows = [low; 4];
+        for c in &mut chunks {
+            for j in 0..4 {
+                lows[j] = lows[j].min(m(&c[j]));
+            }
         }
-        low
+        for c in chunks.remainder() {
+            lows[0] = lows[0].min(m(c));
+        }
+        lows[0].min(lows[1]).min(lows[2].min(lows[3]))
     }
 
     fn domain(&self) -> (f64, f64) {

@@ -29,11 +29,19 @@
 
 use nalgebra::Vector2;
 
-use super::geometry::{distance_lower_bound, gap, support_rate_bound};
+use super::geometry::{DistanceBound, direction, distance_lower_bound, gap, support_rate_bound_from, switching_from};
 use crate::error::finite;
+use crate::plant::ArcCoefficients;
 use crate::plant::finite_state;
 use crate::target::{Target, checked_state};
 use crate::{Bang, Error, PitchPlant, Result};
+
+/// |v| without overflow: `Vector2::norm` squares its entries, which turns
+/// states near 1e200 into an infinite miss and an infinite tolerance.
+#[inline]
+fn magnitude(v: &Vector2<f64>) -> f64 {
+    v[0].hypot(v[1])
+}
 
 /// Longest window, in seconds, over which one certified step bounds the rates.
 const MAX_WINDOW: f64 = 4.0;
@@ -155,31 +163,39 @@ impl PitchPlant {
             });
         }
         let d0 = z0 - x0;
-        let mut theta = d0[1].atan2(d0[0]);
-        let mut closest = d0.norm();
+        let theta = d0[1].atan2(d0[0]);
+        let mut closest = magnitude(&d0);
         let mut uncertified = 0.0;
         let (mut t, mut z) = (t0, z0);
         let mut previous_bound = f64::INFINITY;
-        let (mut bound, angle) = distance_lower_bound(self, x0, 0.0, &z, theta, config.support_iterations);
-        theta = angle;
+        let first_bound = distance_lower_bound(
+            self,
+            x0,
+            &self.coefficients(0.0),
+            &z,
+            (theta, direction(theta)),
+            config.support_iterations,
+        );
+        let mut bound = first_bound.bound;
+        let mut best = first_bound;
         loop {
             // Step from t by a certified amount, or probe min_step ahead.
             closest = closest.min(bound.max(0.0));
             if t >= end {
                 return Err(Error::NoIntercept { start: t0, end, closest_distance: closest });
             }
-            let certified = self.certified_step(t0, x0, target, t, end, bound, theta);
+            let (certified, window) = self.certified_step(t0, x0, target, t, end, &best);
             // The target is within `bound` of R and would reach it within about
             // `certified` seconds at the current approach rate: the support point
             // is the intercept, to the time tolerance.
-            let tiny = 1e-9 * (1.0 + z.norm());
+            let tiny = 1e-9 * (1.0 + magnitude(&z));
             if bound > 0.0 && certified <= 10.0 * config.time_tolerance && bound <= tiny {
                 // The boundary point with the target's rate (the membership gap's) is the
                 // intercept when it lies within the tolerance too.
                 let g = gap(self, x0, t - t0, &z);
-                let miss = (self.one_switch(x0, g.first, g.switch_after, t - t0) - z).norm();
+                let miss = magnitude(&(self.one_switch(x0, g.first, g.switch_after, t - t0) - z));
                 if miss <= tiny {
-                    return Ok(Intercept {
+                    return Intercept {
                         first: g.first,
                         switch_time: t0 + g.switch_after,
                         final_time: t,
@@ -187,7 +203,8 @@ impl PitchPlant {
                         certified_until: t,
                         uncertified,
                         evaluations,
-                    });
+                    }
+                    .checked();
                 }
             }
             // Below min_step, keep taking certified steps while the bound still falls
@@ -208,9 +225,21 @@ impl PitchPlant {
                 return Err(Error::ScanBudget { limit: config.max_evaluations, certified_until: t });
             }
             let z_next = checked_state(target, next)?;
-            let (next_bound, angle) =
-                distance_lower_bound(self, x0, next - t0, &z_next, theta, config.support_iterations);
-            theta = angle;
+            // A full-window step lands where certified_step already took the arc coefficients.
+            let horizon = next - t0;
+            let coefficients = match window {
+                Some((h, k)) if h == horizon => k,
+                _ => self.coefficients(horizon),
+            };
+            best = distance_lower_bound(
+                self,
+                x0,
+                &coefficients,
+                &z_next,
+                (best.theta, best.lambda),
+                config.support_iterations,
+            );
+            let next_bound = best.bound;
             // A positive distance bound proves the target outside the reachable set; only
             // otherwise is the (exact) membership gap needed.
             if next_bound <= 0.0 {
@@ -228,8 +257,9 @@ impl PitchPlant {
     /// provably stays positive, given f(t) = `bound` > 0: f decreases at most at
     /// the rate max dh/dT - min lambda . y' over the window, both bounded on the
     /// window itself. The window is first sized by the rates at `t`, then the
-    /// step is cut to what the window's bound certifies.
-    #[allow(clippy::too_many_arguments)]
+    /// step is cut to what the window's bound certifies. `at` is the distance
+    /// bound at t (its direction, and c(t - t0) for the rate bound). Also returns
+    /// the window's end (after t0) with its arc coefficients, when computed.
     fn certified_step<T: Target + ?Sized>(
         &self,
         t0: f64,
@@ -237,23 +267,25 @@ impl PitchPlant {
         target: &T,
         t: f64,
         end: f64,
-        bound: f64,
-        theta: f64,
-    ) -> f64 {
+        at: &DistanceBound,
+    ) -> (f64, Option<(f64, ArcCoefficients)>) {
+        let bound = at.bound;
         if bound.is_nan() || bound <= 0.0 {
-            return 0.0;
+            return (0.0, None);
         }
-        let (s, c) = theta.sin_cos();
-        let lambda = Vector2::new(c, s);
-        let rate = |window_end: f64| {
-            support_rate_bound(self, x0, t - t0, window_end - t0, &lambda)
-                - target.rate_lower_bound(&lambda, t, window_end)
+        let lambda = at.lambda;
+        let c_a = at.switching;
+        let rate = |window_end: f64, c_b: f64| {
+            support_rate_bound_from(self, x0, c_a, c_b, &lambda) - target.rate_lower_bound(&lambda, t, window_end)
         };
-        let local = rate(t);
+        let local = rate(t, c_a);
         // Windows are capped at MAX_WINDOW so that the target's rate bound stays local (and cheap).
         let window = if local > 0.0 { (2.0 * bound / local).min(end - t) } else { end - t }.min(MAX_WINDOW);
-        let worst = rate(t + window);
-        if worst <= 0.0 { window } else { window.min(bound / worst) }
+        let window_end = t + window;
+        let horizon = window_end - t0;
+        let k = self.coefficients(horizon);
+        let worst = rate(window_end, switching_from(&k, &lambda));
+        (if worst <= 0.0 { window } else { window.min(bound / worst) }, Some((horizon, k)))
     }
 
     /// Bisection with secant (Illinois) steps on the membership gap over [lo, hi],
@@ -301,15 +333,28 @@ impl PitchPlant {
         let z = checked_state(target, hi)?;
         let g = gap(self, x0, hi - t0, &z);
         let end = self.one_switch(x0, g.first, g.switch_after, hi - t0);
-        Ok(Intercept {
+        Intercept {
             first: g.first,
             switch_time: t0 + g.switch_after,
             final_time: hi,
-            miss: (end - z).norm(),
+            miss: magnitude(&(end - z)),
             certified_until,
             uncertified,
             evaluations,
-        })
+        }
+        .checked()
+    }
+}
+
+impl Intercept {
+    /// The intercept itself, or [`Error::NonFiniteValue`] naming the first
+    /// non-finite field: states near the limits of f64 can overflow in the
+    /// closed-form arcs even when every input is finite.
+    fn checked(self) -> Result<Self> {
+        finite("intercept switch time", self.switch_time)?;
+        finite("intercept final time", self.final_time)?;
+        finite("intercept miss", self.miss)?;
+        Ok(self)
     }
 }
 
@@ -349,7 +394,7 @@ impl PitchPlant {
             let y = checked_state(target, tf)?;
             let x = self.one_switch(x0, first, t1 - t0, tf - t0);
             let miss = x - y;
-            residual = miss.norm();
+            residual = magnitude(&miss);
             let h = 1e-6 * (1.0 + tf.abs());
             let rate = (checked_state(target, tf + h)? - checked_state(target, tf - h)?) / (2.0 * h);
             let last = if t1 < tf { first.other() } else { first };
@@ -368,7 +413,7 @@ impl PitchPlant {
             if dt1.abs().max(dtf.abs()) <= config.time_tolerance.max(1e-15 * tf.abs()) {
                 let t1 = t1.clamp(t0, tf);
                 let y = checked_state(target, tf)?;
-                let miss = (self.one_switch(x0, first, t1 - t0, tf - t0) - y).norm();
+                let miss = magnitude(&(self.one_switch(x0, first, t1 - t0, tf - t0) - y));
                 return Ok(Intercept {
                     first,
                     switch_time: t1,

@@ -92,3 +92,21 @@ fn bad_schedules_and_channels() {
     let r = problem.minimize_time(&Schedule::new([vec![0.5]], 1.0), &SwitchConfig::default());
     assert!(matches!(r, Err(Error::Infeasible { .. })));
 }
+
+#[test]
+fn states_near_the_f64_limit_give_no_infinite_miss() {
+    // Found by the adversarial suite: |z| overflowed in the 2-norm, which made the stopping
+    // tolerance infinite and returned Ok with miss = inf. With overflow-free norms the scan
+    // runs out of its one-evaluation budget; with a budget it reports no intercept.
+    let p = PitchPlant::new(0.1, 0.0, -0.1, 0.1).unwrap();
+    let target = FnTarget::new(|t: f64| Vector2::new(1.0 + 1e300 * t, 1e300), 1e300).unwrap();
+    let start = Vector2::new(0.0, -1e300);
+    let tight = InterceptConfig::with_limits(5.56e-309, 1e-3, 1e-9, 1, 4).unwrap();
+    let r = p.earliest_intercept(0.0, &start, &target, &tight);
+    assert!(matches!(r, Err(Error::ScanBudget { limit: 1, .. })), "{r:?}");
+    let roomy = InterceptConfig::with_limits(1.0, 1e-3, 1e-9, 100, 4).unwrap();
+    match p.earliest_intercept(0.0, &start, &target, &roomy) {
+        Err(Error::NoIntercept { closest_distance, .. }) => assert!(closest_distance.is_finite()),
+        other => panic!("expected NoIntercept, got {other:?}"),
+    }
+}
