@@ -43,8 +43,11 @@ impl<const N: usize, const M: usize> StateSpace<N, M> {
     /// (Van Loan 1978, Theorem 1).
     ///
     /// # Errors
-    /// [`crate::Error::NonFiniteValue`] for a non-finite `dt`, and the errors
-    /// of [`crate::expm_dynamic`].
+    /// [`crate::Error::NonFiniteValue`] for a non-finite `dt`;
+    /// [`crate::Error::NonFiniteEntry`] if A dt or B dt overflows; and, from
+    /// [`crate::expm_dynamic`], [`crate::Error::ExponentialOverflow`] when
+    /// exp(A dt) is not representable (or, never seen for finite input,
+    /// [`crate::Error::Singular`]).
     ///
     /// # Example
     /// ```
@@ -69,7 +72,9 @@ impl<const N: usize, const M: usize> StateSpace<N, M> {
     /// The exact state at time `t0 + t` from `x0` at `t0` under the constant input `u`.
     ///
     /// # Errors
-    /// Non-finite `x0`, `u` or `t`, the errors of [`StateSpace::discretize`], and
+    /// [`crate::Error::NonFiniteEntry`] for a NaN or infinite entry of `x0` or
+    /// `u`; the errors of [`StateSpace::discretize`] for `t`
+    /// ([`crate::Error::NonFiniteValue`] for a non-finite `t`); and
     /// [`crate::Error::Overflow`] if the state is not representable.
     pub fn response(&self, x0: &SVector<f64, N>, u: &SVector<f64, M>, t: f64) -> Result<SVector<f64, N>> {
         finite_matrix("x0", x0)?;
@@ -82,8 +87,9 @@ impl<const N: usize, const M: usize> StateSpace<N, M> {
     /// (duration, input) pairs applied one after the other from `x0`.
     ///
     /// # Errors
-    /// A negative or non-finite duration ([`crate::Error::InvalidParameter`] or
-    /// [`crate::Error::NonFiniteValue`]), and the errors of [`StateSpace::response`].
+    /// [`crate::Error::NonFiniteValue`] for a NaN or infinite duration,
+    /// [`crate::Error::InvalidParameter`] for a negative one, and the errors of
+    /// [`StateSpace::response`] for each segment (the first failing segment's).
     pub fn response_piecewise(
         &self,
         x0: &SVector<f64, N>,

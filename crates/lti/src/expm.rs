@@ -156,7 +156,9 @@ fn pade13(a: &DMatrix<f64>, identity: &DMatrix<f64>) -> Result<DMatrix<f64>> {
 /// exp(A) for a fixed-size square matrix.
 ///
 /// # Errors
-/// As [`expm_dynamic`].
+/// As [`expm_dynamic`] (a fixed-size square matrix never gives
+/// [`Error::DimensionMismatch`]): [`Error::NonFiniteEntry`] for a NaN or
+/// infinite entry, [`Error::ExponentialOverflow`] when exp(A) is not representable.
 pub fn expm<const N: usize>(a: &SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>> {
     finite_matrix("expm argument", a)?;
     let dynamic = DMatrix::from_column_slice(N, N, a.as_slice());
@@ -168,7 +170,9 @@ pub fn expm<const N: usize>(a: &SMatrix<f64, N, N>) -> Result<SMatrix<f64, N, N>
 /// zero and negative included.
 ///
 /// # Errors
-/// [`Error::NonFiniteValue`] for a non-finite `t`, otherwise as [`expm_dynamic`].
+/// [`Error::NonFiniteValue`] for a non-finite `t`; [`Error::NonFiniteEntry`]
+/// for a non-finite entry of A, or of A t when the product overflows;
+/// [`Error::ExponentialOverflow`] when exp(A t) is not representable.
 ///
 /// # Example
 /// ```

@@ -34,8 +34,12 @@ impl<const N: usize> NoiseDiscrete<N> {
 /// Phi F12.
 ///
 /// # Errors
-/// Non-finite A or dt, a diffusion that is not symmetric PSD, and the errors
-/// of [`crate::expm_dynamic`].
+/// [`Error::NonFiniteValue`] for a non-finite `dt`; [`Error::NonFiniteEntry`]
+/// for a non-finite entry of A or Q (or of A dt, Q dt after overflow);
+/// [`Error::NotSymmetric`] or [`Error::NotPositiveSemidefinite`] for a Q that
+/// is not a valid diffusion; [`Error::StepNotPositive`] for a negative `dt`;
+/// and [`Error::ExponentialOverflow`] (or [`Error::Singular`]) from
+/// [`crate::expm_dynamic`].
 ///
 /// # Example
 /// ```

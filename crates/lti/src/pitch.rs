@@ -29,8 +29,10 @@ impl PitchModel {
     /// A pitch model with rotational inertia `inertia` (J) and damping `damping` (B).
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`] for non-finite values, [`Error::InvalidParameter`]
-    /// for J <= 0 or B < 0.
+    /// [`Error::NonFiniteValue`] for a NaN or infinite J or B;
+    /// [`Error::InvalidParameter`] for J <= 0, for B < 0, and for a J so small
+    /// that 1/J or B/J overflows (a subnormal J: the state-space form would
+    /// not be finite).
     pub fn new(inertia: f64, damping: f64) -> Result<Self> {
         finite_value("inertia J", inertia)?;
         finite_value("damping B", damping)?;
@@ -39,6 +41,13 @@ impl PitchModel {
         }
         if damping < 0.0 {
             return Err(Error::InvalidParameter { what: "damping B", value: damping, reason: "must be non-negative" });
+        }
+        if !((1.0 / inertia).is_finite() && (damping / inertia).is_finite()) {
+            return Err(Error::InvalidParameter {
+                what: "inertia J",
+                value: inertia,
+                reason: "too small: 1/J or B/J overflows",
+            });
         }
         Ok(Self { inertia, damping })
     }
@@ -64,12 +73,8 @@ impl PitchModel {
     }
 
     fn state_space_of(a: f64, gain: f64) -> StateSpace<2, 1> {
-        let sys = StateSpace::new(Matrix2::new(0.0, 1.0, 0.0, -a), nalgebra::Vector2::new(0.0, gain));
-        // Entries are finite by construction of a validated model.
-        match sys {
-            Ok(s) => s,
-            Err(_) => unreachable!("finite J and B give finite matrices"),
-        }
+        // `new` rejected every J and B for which a = B/J or 1/J is not finite.
+        StateSpace::from_finite(Matrix2::new(0.0, 1.0, 0.0, -a), nalgebra::Vector2::new(0.0, gain))
     }
 
     /// The state transition matrix of Eq. 2.6,
@@ -193,6 +198,14 @@ mod tests {
         assert!(matches!(PitchModel::new(0.0, 1.0), Err(Error::InvalidParameter { what: "inertia J", .. })));
         assert!(matches!(PitchModel::new(1.0, -0.1), Err(Error::InvalidParameter { what: "damping B", .. })));
         assert!(matches!(PitchModel::new(f64::NAN, 1.0), Err(Error::NonFiniteValue { .. })));
+        // A subnormal J used to pass, and `state_space` then panicked on its infinite 1/J.
+        assert!(matches!(
+            PitchModel::new(f64::MIN_POSITIVE / 4.0, 1.0),
+            Err(Error::InvalidParameter { what: "inertia J", .. })
+        ));
+        assert!(matches!(PitchModel::new(1e-300, 1e300), Err(Error::InvalidParameter { what: "inertia J", .. })));
+        let smallest = PitchModel::new(f64::MIN_POSITIVE, 0.0).unwrap().state_space();
+        assert!(smallest.a().iter().chain(smallest.b().iter()).all(|v| v.is_finite()));
         let p = PitchModel::new(1.0, 1.0).unwrap();
         assert!(p.response(&Vector2::new(f64::INFINITY, 0.0), 1.0, 1.0).is_err());
     }

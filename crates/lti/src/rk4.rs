@@ -32,8 +32,11 @@ impl TimeGrid {
     /// into a whole number of steps to a relative tolerance of 1e-9.
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`], [`Error::StepNotPositive`],
-    /// [`Error::InvalidHorizon`] for tf < t0, [`Error::StepDoesNotDivide`].
+    /// [`Error::NonFiniteValue`] for a NaN or infinite `t0` or `tf`;
+    /// [`Error::StepNotPositive`] for a zero, negative or non-finite `dt`;
+    /// [`Error::InvalidHorizon`] for tf < t0, a span tf - t0 that overflows, or
+    /// more than 1e12 steps; [`Error::StepDoesNotDivide`] when `dt` does not
+    /// divide the span (a step longer than the span included).
     pub fn new(t0: f64, tf: f64, dt: f64) -> Result<Self> {
         finite_value("t0", t0)?;
         finite_value("tf", tf)?;
@@ -58,8 +61,9 @@ impl TimeGrid {
     /// The grid of `steps` steps of size `dt` from `t0`.
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`] for t0, [`Error::StepNotPositive`] for dt,
-    /// [`Error::InvalidHorizon`] if the end time overflows.
+    /// [`Error::NonFiniteValue`] for a non-finite `t0`, [`Error::StepNotPositive`]
+    /// for a zero, negative or non-finite `dt`, [`Error::InvalidHorizon`] if
+    /// the end time overflows or `steps` exceeds 1e12.
     pub fn from_steps(t0: f64, dt: f64, steps: usize) -> Result<Self> {
         finite_value("t0", t0)?;
         if !(dt.is_finite() && dt > 0.0) {

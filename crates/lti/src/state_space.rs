@@ -44,6 +44,13 @@ impl<const N: usize, const M: usize> StateSpace<N, M> {
         Ok(Self { a, b, diffusion: None })
     }
 
+    /// A noise-free plant from matrices the caller has already proven finite
+    /// (debug builds still check).
+    pub(crate) fn from_finite(a: SMatrix<f64, N, N>, b: SMatrix<f64, N, M>) -> Self {
+        debug_assert!(a.iter().chain(b.iter()).all(|v| v.is_finite()), "non-finite state-space matrices");
+        Self { a, b, diffusion: None }
+    }
+
     /// Adds white noise C w of intensity W (Eq. 3.1); stores Q = C W C^T.
     ///
     /// # Errors
