@@ -53,7 +53,10 @@ pub struct Solved {
 /// crate's piecewise-constant schedule, with its switch times and residual.
 ///
 /// # Errors
-/// The errors of `SwitchingProblem::residual` and [`Schedule::new`].
+/// [`Error::Mintime`] with `mintime`'s errors: [`mintime::Error::LengthMismatch`]
+/// for a schedule whose switch counts differ from the problem's channels, and
+/// the errors of `SwitchingProblem::residual` (validation, propagation,
+/// [`mintime::Error::TargetNotFinite`]).
 pub fn solved<const P: usize>(
     problem: &SwitchingProblem<EARTH_STATES, 2, P>,
     s: &mintime::Schedule<2>,
@@ -74,7 +77,7 @@ pub fn solved<const P: usize>(
     let mut segments = Vec::new();
     for w in times.windows(2) {
         if w[1] > w[0] {
-            segments.push((w[1] - w[0], problem.input_at(s, 0.5 * (w[0] + w[1]))));
+            segments.push((w[1] - w[0], problem.input_at(s, 0.5 * (w[0] + w[1]))?));
         }
     }
     let residual = problem.residual(s)?.norm();

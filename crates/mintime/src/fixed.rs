@@ -446,8 +446,14 @@ mod tests {
 
     #[test]
     fn switching_curve_overflow_is_an_error() {
-        // Found by the adversarial suite: Tmin/J = -1e300 / 5.6e-309 overflows to -inf.
-        let p = PitchPlant::new(5.562684646268003e-309, 0.0, -1e300, 0.0).unwrap();
+        // Found by the adversarial suite: Tmin/J = -1e300 / 5.6e-309 overflows to -inf. That
+        // subnormal J is now refused at construction (1/J overflows); J = 1e-300 keeps 1/J
+        // finite and still overflows Tmin/J.
+        assert!(matches!(
+            PitchPlant::new(5.562684646268003e-309, 0.0, -1e300, 0.0),
+            Err(Error::Lti(lti::Error::InvalidParameter { what: "inertia J", .. }))
+        ));
+        let p = PitchPlant::new(1e-300, 0.0, -1e300, 0.0).unwrap();
         let r = p.switching_curve(&Vector2::zeros(), 0.0, 2);
         assert!(matches!(r, Err(Error::NonFiniteValue { what: "switching curve sample", .. })), "{r:?}");
         // A huge span on a damped plant overflows e^{a span}.

@@ -47,8 +47,10 @@ impl PitchPlant {
     /// A plant with inertia J, damping B and torque bounds [Tmin, Tmax].
     ///
     /// # Errors
-    /// [`Error::Lti`] for J <= 0, B < 0 or non-finite J, B; [`Error::NonFiniteValue`]
-    /// for a non-finite bound; [`Error::BoundsNotOrdered`] for Tmin >= Tmax.
+    /// [`Error::Lti`] from [`lti::PitchModel::new`]: [`lti::Error::NonFiniteValue`]
+    /// for a non-finite J or B, [`lti::Error::InvalidParameter`] for J <= 0, B < 0
+    /// or a J so small that 1/J or B/J overflows; [`Error::NonFiniteValue`] for a
+    /// non-finite bound; [`Error::BoundsNotOrdered`] for Tmin >= Tmax.
     pub fn new(inertia: f64, damping: f64, torque_min: f64, torque_max: f64) -> Result<Self> {
         let model = PitchModel::new(inertia, damping)?;
         finite("torque_min", torque_min)?;

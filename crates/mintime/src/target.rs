@@ -118,8 +118,10 @@ impl SampledTarget {
     /// Linear interpolation of `states` at `times`.
     ///
     /// # Errors
-    /// [`Error::LengthMismatch`], [`Error::InvalidParameter`] for fewer than 2 samples,
-    /// [`Error::NonFiniteValue`], [`Error::SamplesNotIncreasing`].
+    /// [`Error::LengthMismatch`] when `states` (or `rates`) and `times` differ in
+    /// length; [`Error::InvalidParameter`] for fewer than 2 samples;
+    /// [`Error::NonFiniteValue`] for a NaN or infinite time or sample;
+    /// [`Error::SamplesNotIncreasing`] for times that are not strictly increasing.
     pub fn linear(times: Vec<f64>, states: Vec<Vector2<f64>>) -> Result<Self> {
         Self::build(times, states, None)
     }
@@ -280,7 +282,8 @@ impl Target for SampledTarget {
 
     fn speed_bound(&self, start: f64, end: f64) -> f64 {
         let (a, b) = (self.piece(start), self.piece(end));
-        self.piece_speed[a..=b].iter().copied().fold(0.0, f64::max)
+        // An empty window (end before start) has no speed to bound: 0.
+        self.piece_speed.get(a..=b).map_or(0.0, |pieces| pieces.iter().copied().fold(0.0, f64::max))
     }
 
     fn rate_lower_bound(&self, lambda: &Vector2<f64>, start: f64, end: f64) -> f64 {
@@ -320,8 +323,14 @@ impl Target for SampledTarget {
 /// returns the samples with cubic Hermite interpolation (rates f(t_k, y_k)).
 ///
 /// # Errors
-/// The grid and divergence errors of `lti` (a target that blows up names the
-/// step), and [`SampledTarget::hermite`]'s errors.
+/// [`Error::Lti`] for the grid ([`lti::Error::NonFiniteValue`] for `t0`,
+/// [`lti::Error::StepNotPositive`] for `dt`, [`lti::Error::InvalidHorizon`] for
+/// an end time that overflows or more than 1e12 steps), for a non-finite `y0`
+/// ([`lti::Error::NonFiniteEntry`]) and for a target that blows up
+/// ([`lti::Error::Diverged`], naming the step); then [`SampledTarget::hermite`]'s
+/// errors ([`Error::InvalidParameter`] for `steps = 0`,
+/// [`Error::SamplesNotIncreasing`] when `dt` vanishes against `t0`,
+/// [`Error::NonFiniteValue`] for a non-finite rate f(t, y)).
 ///
 /// # Example
 /// ```
@@ -365,6 +374,18 @@ mod tests {
         assert_relative_eq!(s.state(1.3), Vector2::new(1.3f64.powi(3), 1.3), epsilon = 1e-12);
         // |y'| = sqrt(9 t^4 + 1) <= its value at t = 2.
         assert_relative_eq!(s.speed_bound(0.0, 2.0), (9.0f64 * 16.0 + 1.0).sqrt(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn reversed_or_nan_windows_do_not_panic() {
+        // speed_bound(3, 0) used to slice piece_speed[2..=0] and panic.
+        let v = Vector2::zeros();
+        let s = SampledTarget::linear(vec![0.0, 1.0, 2.0, 3.0], vec![v, Vector2::new(1.0, 0.0), v, v]).unwrap();
+        assert_eq!(s.speed_bound(3.0, 0.0), 0.0);
+        assert_eq!(s.speed_bound(1.5, 1.5), 1.0);
+        assert!(s.speed_bound(f64::NAN, 2.0) >= 1.0);
+        let low = s.rate_lower_bound(&Vector2::new(1.0, 0.0), 3.0, 0.0);
+        assert!(!low.is_nan());
     }
 
     #[test]

@@ -37,7 +37,9 @@ impl SwitchConfig {
     /// nonlinear dynamics.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a non-positive or non-finite tolerance or step, or a zero limit.
+    /// [`Error::InvalidParameter`] naming the value: a zero, negative or non-finite
+    /// `tolerance`, `time_tolerance` or `fd_step`, or a zero `max_iterations` or
+    /// `max_continuation`.
     pub fn new(
         tolerance: f64,
         max_iterations: usize,
@@ -83,8 +85,12 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// Use it to turn a rough guess into a feasible start for [`SwitchingProblem::minimize_time`].
     ///
     /// # Errors
-    /// [`Error::Infeasible`] when the residual cannot be brought below the tolerance;
-    /// validation and integration errors.
+    /// [`Error::Infeasible`] with the residual reached when it cannot be brought
+    /// below the tolerance within the iteration limit; the errors of
+    /// [`SwitchingProblem::validate`] for `schedule`; [`Error::Lti`] or
+    /// [`Error::InvalidParameter`] from propagating a trial schedule (as
+    /// [`SwitchingProblem::terminal_state`]); [`Error::TargetNotFinite`] from a
+    /// moving target.
     pub fn solve_feasible(&self, schedule: &Schedule<M>, config: &SwitchConfig) -> Result<(Schedule<M>, f64)> {
         self.levenberg_marquardt(schedule, config, true)
     }
@@ -167,7 +173,11 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// continuation limit is reached. Never returns a later final time than the start.
     ///
     /// # Errors
-    /// [`Error::Infeasible`] if the start cannot be made feasible; validation and integration errors.
+    /// [`Error::Infeasible`] if the start cannot be made feasible at its own final
+    /// time (an infeasible lowered final time only shortens the step); otherwise as
+    /// [`SwitchingProblem::solve_feasible`]: validation errors of `initial`,
+    /// [`Error::Lti`] or [`Error::InvalidParameter`] from propagation,
+    /// [`Error::TargetNotFinite`].
     pub fn minimize_time(&self, initial: &Schedule<M>, config: &SwitchConfig) -> Result<SwitchSolution<M>> {
         let (mut best, mut residual) = self.levenberg_marquardt(initial, config, false)?;
         let start_final_time = initial.final_time();

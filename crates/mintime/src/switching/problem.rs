@@ -116,8 +116,9 @@ impl InputChannel {
     /// A channel stepping through `levels`, each inside [lower, upper].
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`], [`Error::BoundsNotOrdered`] for lower >= upper,
-    /// [`Error::LevelOutOfBounds`], [`Error::InvalidParameter`] for no levels.
+    /// [`Error::NonFiniteValue`] for a NaN or infinite bound or level,
+    /// [`Error::BoundsNotOrdered`] for lower >= upper, [`Error::InvalidParameter`]
+    /// for no levels, [`Error::LevelOutOfBounds`] for a level outside [lower, upper].
     pub fn with_levels(lower: f64, upper: f64, levels: Vec<f64>) -> Result<Self> {
         finite("input lower bound", lower)?;
         finite("input upper bound", upper)?;
@@ -141,7 +142,8 @@ impl InputChannel {
     /// upper bound if `start_high`.
     ///
     /// # Errors
-    /// As [`InputChannel::with_levels`].
+    /// As [`InputChannel::with_levels`]: [`Error::NonFiniteValue`] for a NaN or
+    /// infinite bound, [`Error::BoundsNotOrdered`] for lower >= upper.
     pub fn bang_bang(lower: f64, upper: f64, start_high: bool, switches: usize) -> Result<Self> {
         let levels = (0..=switches).map(|k| if (k % 2 == 0) == start_high { upper } else { lower }).collect();
         Self::with_levels(lower, upper, levels)
@@ -151,7 +153,9 @@ impl InputChannel {
     /// `start_high`), 0, the opposite bound, 0, ... (Chapter IV's pulse shape).
     ///
     /// # Errors
-    /// As [`InputChannel::with_levels`]; 0 must lie inside the bounds.
+    /// As [`InputChannel::with_levels`]: [`Error::NonFiniteValue`] for a NaN or
+    /// infinite bound, [`Error::BoundsNotOrdered`] for lower >= upper, and
+    /// [`Error::LevelOutOfBounds`] when 0 lies outside the bounds (with at least one switch).
     pub fn bang_off_bang(lower: f64, upper: f64, start_high: bool, switches: usize) -> Result<Self> {
         let levels = (0..=switches)
             .map(|k| match (k % 4, start_high) {
@@ -240,11 +244,17 @@ impl<const M: usize> Schedule<M> {
     }
 
     /// Durations between consecutive switches of input `input`.
+    ///
+    /// # Panics
+    /// If `input >= M`, as indexing does: there are only `M` inputs.
     pub fn durations(&self, input: usize) -> &[f64] {
         &self.durations[input]
     }
 
     /// Absolute switch times of input `input` from start time `t0`.
+    ///
+    /// # Panics
+    /// If `input >= M`, as indexing does: there are only `M` inputs.
     pub fn switch_times(&self, t0: f64, input: usize) -> Vec<f64> {
         let mut t = t0;
         self.durations[input]
@@ -361,7 +371,9 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// A problem; validates the start state and the channels' levels.
     ///
     /// # Errors
-    /// [`Error::NonFiniteValue`] for a non-finite t0, x0 or output entry.
+    /// [`Error::NonFiniteValue`] for a non-finite t0, x0 or output entry;
+    /// [`Error::InvalidParameter`] for a [`TerminalTarget::Moving`] whose rate
+    /// step is not positive and finite.
     pub fn new(
         dynamics: Dynamics<N, M>,
         t0: f64,
@@ -398,7 +410,10 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// Checks a schedule against the channels: lengths, finite non-negative durations, tf >= t0.
     ///
     /// # Errors
-    /// [`Error::LengthMismatch`], [`Error::NonFiniteValue`], [`Error::ScheduleNotOrdered`].
+    /// [`Error::NonFiniteValue`] for a NaN or infinite final time or duration;
+    /// [`Error::InvalidParameter`] for a final time before t0;
+    /// [`Error::LengthMismatch`] when an input's duration count differs from its
+    /// channel's switch count; [`Error::ScheduleNotOrdered`] for a negative duration.
     pub fn validate(&self, schedule: &Schedule<M>) -> Result<()> {
         let tf = finite("final time", schedule.final_time)?;
         if tf < self.t0 {
@@ -426,7 +441,27 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     }
 
     /// The input vector at time `t` under `schedule` (right-continuous at switches).
-    pub fn input_at(&self, schedule: &Schedule<M>, t: f64) -> SVector<f64, M> {
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] when an input's duration count differs from its
+    /// channel's switch count (a schedule for another problem).
+    pub fn input_at(&self, schedule: &Schedule<M>, t: f64) -> Result<SVector<f64, M>> {
+        for (channel, d) in self.channels.iter().zip(&schedule.durations) {
+            if d.len() != channel.switches() {
+                return Err(Error::LengthMismatch {
+                    what: "switch durations",
+                    expected: channel.switches(),
+                    found: d.len(),
+                });
+            }
+        }
+        Ok(self.level_at(schedule, t))
+    }
+
+    /// [`SwitchingProblem::input_at`] for a schedule whose lengths were checked
+    /// ([`SwitchingProblem::validate`]). Durations beyond a channel's switches
+    /// leave it at its last level instead of indexing past it.
+    fn level_at(&self, schedule: &Schedule<M>, t: f64) -> SVector<f64, M> {
         SVector::from_fn(|j, _| {
             let mut s = self.t0;
             let mut level = 0;
@@ -438,7 +473,9 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
                     break;
                 }
             }
-            self.channels[j].levels[level]
+            let levels = &self.channels[j].levels;
+            // `levels` is never empty (`InputChannel::with_levels` checks it).
+            levels.get(level).or(levels.last()).copied().unwrap_or(0.0)
         })
     }
 
@@ -459,8 +496,12 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// The state at the final time under `schedule`.
     ///
     /// # Errors
-    /// [`SwitchingProblem::validate`]'s errors; integration failures ([`lti::Error::Diverged`]);
-    /// [`Error::InvalidParameter`] when an arc would need more than 1e7 RK4 steps.
+    /// [`SwitchingProblem::validate`]'s errors; for [`Dynamics::Linear`], [`Error::Lti`]
+    /// when an arc's exponential overflows ([`lti::Error::ExponentialOverflow`], or
+    /// [`lti::Error::NonFiniteEntry`] for an overflowing A dt); for
+    /// [`Dynamics::Nonlinear`], [`Error::Lti`] with [`lti::Error::Diverged`] when the
+    /// state becomes non-finite, and [`Error::InvalidParameter`] when an arc would
+    /// need more than 1e7 RK4 steps.
     pub fn terminal_state(&self, schedule: &Schedule<M>) -> Result<SVector<f64, N>> {
         self.validate(schedule)?;
         self.propagate_to(schedule, schedule.final_time, |_, _| ())
@@ -475,7 +516,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     ) -> Result<SVector<f64, N>> {
         let mut x = self.x0;
         let mut t = self.t0;
-        let mut u = self.input_at(schedule, self.t0);
+        let mut u = self.level_at(schedule, self.t0);
         visit(t, &x);
         for (time, _, _) in self.events(schedule) {
             if time > until {
@@ -483,7 +524,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
             }
             x = self.dynamics.propagate(t, &x, &u, time - t)?;
             t = time;
-            u = self.input_at(schedule, t);
+            u = self.level_at(schedule, t);
             visit(t, &x);
         }
         x = self.dynamics.propagate(t, &x, &u, until - t)?;
@@ -494,8 +535,8 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// The state sampled every `dt` seconds (plus every switch) from t0 to tf, for plots.
     ///
     /// # Errors
-    /// As [`SwitchingProblem::terminal_state`], and [`Error::InvalidParameter`] for a bad `dt`
-    /// or more than 1e7 samples.
+    /// As [`SwitchingProblem::terminal_state`], and [`Error::InvalidParameter`] for a
+    /// zero, negative or non-finite `dt` or more than 1e7 samples.
     pub fn trajectory(&self, schedule: &Schedule<M>, dt: f64) -> Result<Vec<(f64, SVector<f64, N>)>> {
         self.validate(schedule)?;
         if !(dt.is_finite() && dt > 0.0) {
@@ -519,7 +560,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
         let mut t = self.t0;
         for &s in &times {
             // Inputs are constant between consecutive sample times, which include every switch.
-            let u = self.input_at(schedule, t);
+            let u = self.level_at(schedule, t);
             x = self.dynamics.propagate(t, &x, &u, s - t)?;
             t = s;
             out.push((s, x));
@@ -530,7 +571,8 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// The terminal residual C x(tf) - z(tf).
     ///
     /// # Errors
-    /// As [`SwitchingProblem::terminal_state`], and [`Error::TargetNotFinite`].
+    /// As [`SwitchingProblem::terminal_state`], and [`Error::TargetNotFinite`] when a
+    /// moving target's z(tf) is not finite.
     pub fn residual(&self, schedule: &Schedule<M>) -> Result<SVector<f64, P>> {
         let x = self.terminal_state(schedule)?;
         Ok(self.output * x - self.target.at(schedule.final_time)?)
@@ -539,7 +581,7 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
     /// d residual / d tf = C (f(tf, x(tf), u(tf))) - z'(tf).
     pub(crate) fn final_time_gradient(&self, schedule: &Schedule<M>, x: &SVector<f64, N>) -> Result<SVector<f64, P>> {
         let tf = schedule.final_time;
-        let u = self.input_at(schedule, tf);
+        let u = self.level_at(schedule, tf);
         Ok(self.output * self.dynamics.derivative(tf, x, &u) - self.target.rate(tf)?)
     }
 
@@ -604,5 +646,41 @@ impl<const N: usize, const M: usize, const P: usize> SwitchingProblem<N, M, P> {
             }
         }
         Ok(Linearization { residual, jacobian })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix2, SMatrix, Vector2};
+
+    use super::*;
+
+    fn double_integrator() -> SwitchingProblem<2, 1, 2> {
+        let plant = StateSpace::new(Matrix2::new(0.0, 1.0, 0.0, 0.0), Vector2::new(0.0, 1.0)).unwrap();
+        SwitchingProblem::new(
+            Dynamics::Linear(plant),
+            0.0,
+            Vector2::new(1.0, 0.0),
+            [InputChannel::bang_bang(-1.0, 1.0, false, 1).unwrap()],
+            SMatrix::<f64, 2, 2>::identity(),
+            TerminalTarget::Point(Vector2::zeros()),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn input_at_rejects_a_schedule_of_another_shape() {
+        let problem = double_integrator();
+        // Three durations for a one-switch channel used to index past its two levels.
+        let wrong = Schedule::new([vec![0.1, 0.1, 0.1]], 2.0);
+        assert!(matches!(
+            problem.input_at(&wrong, 1.0),
+            Err(Error::LengthMismatch { what: "switch durations", expected: 1, found: 3 })
+        ));
+        assert!(matches!(problem.validate(&wrong), Err(Error::LengthMismatch { .. })));
+        let right = Schedule::new([vec![1.0]], 2.0);
+        assert_eq!(problem.input_at(&right, 0.5).unwrap()[0], -1.0);
+        assert_eq!(problem.input_at(&right, 1.0).unwrap()[0], 1.0);
+        assert_eq!(problem.input_at(&right, f64::NAN).unwrap()[0], -1.0);
     }
 }
