@@ -81,7 +81,8 @@ pub fn earth_derivative(model: &F8Model, z: &EarthState, u: &Input) -> EarthStat
 /// at most `max_step` s.
 ///
 /// # Errors
-/// [`crate::Error::Mintime`] for a bad step.
+/// [`crate::Error::Mintime`] ([`mintime::Error::InvalidParameter`]) for a
+/// `max_step` that is not positive and finite.
 pub fn earth_dynamics(model: &F8Model, max_step: f64) -> Result<Dynamics<EARTH_STATES, 2>> {
     let model = *model;
     Ok(Dynamics::nonlinear(move |_, z: &EarthState, u: &Input| earth_derivative(&model, z, u), max_step)?)
@@ -109,7 +110,10 @@ pub fn position_output() -> SMatrix<f64, 3, EARTH_STATES> {
 /// position), for three-dimensional engagements.
 ///
 /// # Errors
-/// The errors of [`earth_dynamics`] and of `SwitchingProblem::new`.
+/// [`crate::Error::Mintime`]: [`mintime::Error::InvalidParameter`] for a bad
+/// `max_step` ([`earth_dynamics`]) or a moving target's rate step, and
+/// [`mintime::Error::NonFiniteValue`] for a non-finite entry of `output`
+/// (`SwitchingProblem::new`).
 pub fn earth_problem<const P: usize>(
     model: &F8Model,
     output: SMatrix<f64, P, EARTH_STATES>,
@@ -125,7 +129,9 @@ pub fn earth_problem<const P: usize>(
 /// point `target` with the given input channels (u1, u2).
 ///
 /// # Errors
-/// The errors of [`earth_dynamics`] and of `SwitchingProblem::new`.
+/// [`crate::Error::Mintime`] ([`mintime::Error::InvalidParameter`]) for a
+/// `max_step` that is not positive and finite. A non-finite `target` is only
+/// found when the problem is solved ([`mintime::Error::TargetNotFinite`]).
 pub fn xplane_problem(
     model: &F8Model,
     target: PhasePoint,

@@ -105,7 +105,9 @@ impl Schedule {
     /// s, zero after. u1 is zero throughout.
     ///
     /// # Errors
-    /// [`Error::InvalidTime`] unless 0 <= pulse <= switch, and the errors of [`Schedule::new`].
+    /// [`Error::InvalidTime`] for a pulse width that is negative or not finite,
+    /// or a switch time that is not finite or precedes the pulse's end;
+    /// [`Error::NonFiniteInput`] for a non-finite `first`.
     pub fn pulse_coast_pulse(first: f64, pulse: f64, switch: f64) -> Result<Self> {
         if !(pulse.is_finite() && pulse >= 0.0) {
             return Err(Error::InvalidTime {
@@ -222,10 +224,12 @@ pub fn fly(model: &F8Model, schedule: &Schedule, horizon: f64, max_step: f64) ->
 /// altitude). Each command is passed through the model's limits first.
 ///
 /// # Errors
-/// [`Error::InvalidTime`] for a bad horizon or step, [`Error::NonFiniteState`]
-/// for a bad `x0`, [`Error::InputOutOfLimits`] for a command outside the
-/// limits under [`crate::LimitPolicy::Reject`], and [`Error::Lti`] if the
-/// integration diverges.
+/// [`Error::InvalidTime`] for a negative or non-finite horizon or a step that
+/// is not positive and finite; [`Error::NonFiniteState`] for a NaN or infinite
+/// component of `x0`; [`Error::InputOutOfLimits`] for a command outside the
+/// limits under [`crate::LimitPolicy::Reject`]; and [`Error::Lti`] if the
+/// integration diverges ([`lti::Error::Diverged`]) or a segment needs more
+/// than 1e12 steps ([`lti::Error::InvalidHorizon`]).
 pub fn fly_from(model: &F8Model, x0: &BodyState, schedule: &Schedule, horizon: f64, max_step: f64) -> Result<Flight> {
     check_horizon(horizon)?;
     check_step(max_step)?;
@@ -277,9 +281,11 @@ pub fn fly_from(model: &F8Model, x0: &BodyState, schedule: &Schedule, horizon: f
 /// the previous command) and its command passes through the model's limits.
 ///
 /// # Errors
-/// [`Error::NonFiniteState`] for a bad `x0`, the errors of
-/// [`crate::InputLimits::apply`] for the law's commands, and [`Error::Lti`]
-/// if the integration diverges.
+/// [`Error::NonFiniteState`] for a NaN or infinite component of `x0`; from
+/// [`crate::InputLimits::apply`] for the law's commands,
+/// [`Error::NonFiniteInput`] and (under [`crate::LimitPolicy::Reject`])
+/// [`Error::InputOutOfLimits`]; and [`Error::Lti`] ([`lti::Error::Diverged`],
+/// with the step and time) if the integration diverges.
 pub fn fly_feedback<F>(model: &F8Model, x0: &BodyState, grid: &lti::TimeGrid, mut control: F) -> Result<Flight>
 where
     F: FnMut(f64, &Sample) -> Input,
@@ -315,8 +321,9 @@ where
 /// Returns the positions at every grid point, starting at the trim altitude.
 ///
 /// # Errors
-/// [`Error::NonFiniteState`] if the path returns a non-finite state, and
-/// [`Error::Lti`] if the integration diverges.
+/// [`Error::NonFiniteState`] if the path returns a non-finite body state, and
+/// [`Error::Lti`] ([`lti::Error::Diverged`]) if the positions become
+/// non-finite (a non-finite alpha, for one).
 pub fn track<P>(model: &F8Model, grid: &lti::TimeGrid, mut path: P) -> Result<Vec<EarthPosition>>
 where
     P: FnMut(f64) -> (BodyState, f64),

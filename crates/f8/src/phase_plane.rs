@@ -45,9 +45,11 @@ impl RegionConfig {
     /// time grid of the parameter map).
     ///
     /// # Errors
-    /// [`Error::InvalidTime`] for a non-finite `first`, a pulse that is not in
-    /// (0, horizon], a bad step; [`Error::InvalidCount`] for fewer than 2
-    /// switch points, no widths, or more than 10,000 of either.
+    /// [`Error::NonFiniteInput`] for a non-finite `first`; [`Error::InvalidTime`]
+    /// for a horizon that is not positive and finite, a pulse that is not in
+    /// (0, horizon], or a step that is not in (0, horizon];
+    /// [`Error::InvalidCount`] for fewer than 2 switch points, no widths, or
+    /// more than 10,000 of either.
     pub fn new(
         first: f64,
         pulse: f64,
@@ -85,7 +87,7 @@ impl RegionConfig {
     /// setting: 0.5 s pulses over 5 s, 46 switch times, 4 widths, 0.01 s steps.
     ///
     /// # Errors
-    /// As [`RegionConfig::new`].
+    /// [`Error::NonFiniteInput`] for a non-finite `first` (the other settings are the chapter's).
     pub fn chapter(first: f64) -> Result<Self> {
         Self::new(first, 0.5, 5.0, 46, 4, 0.01)
     }
@@ -154,7 +156,9 @@ impl ReachableRegion {
     /// Flies every schedule of the family and records the parameter map.
     ///
     /// # Errors
-    /// The errors of [`fly`].
+    /// The errors of [`fly`] for a schedule of the family: [`Error::InputOutOfLimits`]
+    /// when `first` exceeds the model's u2 limit under [`crate::LimitPolicy::Reject`],
+    /// and [`Error::Lti`] if the integration diverges or needs more than 1e12 steps.
     pub fn compute(model: &F8Model, config: &RegionConfig) -> Result<Self> {
         let steps = (config.horizon / config.max_step).ceil() as usize;
         let dt = config.horizon / steps as f64;
