@@ -25,13 +25,14 @@ impl<T: Clone> DelayLine<T> {
     /// Pushes `value` in and returns the value that entered `steps` samples ago
     /// (with zero steps, `value` itself).
     pub fn push(&mut self, value: T) -> T {
-        if self.steps == 0 {
-            return value;
-        }
-        self.buffer.push_back(value);
+        // The line always holds `steps` values; with zero steps it is empty and
+        // `value` passes straight through.
         match self.buffer.pop_front() {
-            Some(v) => v,
-            None => unreachable!("the buffer holds `steps` >= 1 values before each pop"),
+            Some(oldest) => {
+                self.buffer.push_back(value);
+                oldest
+            }
+            None => value,
         }
     }
 
@@ -50,6 +51,14 @@ mod tests {
         let mut d = DelayLine::new(0, 0.0);
         assert_eq!(d.push(3.0), 3.0);
         assert_eq!(d.pending().count(), 0);
+    }
+
+    #[test]
+    fn values_come_out_steps_later() {
+        let mut d = DelayLine::new(2, 0);
+        let out: Vec<i32> = (1..=5).map(|v| d.push(v)).collect();
+        assert_eq!(out, vec![0, 0, 1, 2, 3]);
+        assert_eq!(d.pending().count(), 2);
     }
 
     #[test]

@@ -42,7 +42,7 @@ impl PitchPlant {
     /// A pitch plant with torque `limits` starting from angle `angle` and rate `rate`.
     ///
     /// # Errors
-    /// A non-finite initial state.
+    /// [`crate::Error::NonFinite`] for a NaN or infinite initial angle or rate.
     pub fn new(model: PitchModel, limits: InputLimits, angle: f64, rate: f64) -> Result<Self> {
         finite("initial angle", angle)?;
         finite("initial rate", rate)?;
@@ -102,7 +102,10 @@ impl F8PitchPlant {
     /// The F-8 `model` stepped exactly (zero-order hold) every `dt` seconds.
     ///
     /// # Errors
-    /// A non-positive `dt`, and discretization failures.
+    /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidParameter`] for a
+    /// `dt` that is not finite or not positive; [`crate::Error::Lti`] when the
+    /// exact discretization over `dt` overflows ([`lti::Error::ExponentialOverflow`]
+    /// for a huge `dt`).
     pub fn new(model: f8::F8Model, dt: f64) -> Result<Self> {
         crate::error::positive("dt", dt)?;
         let map = model.command_plant().discretize(dt)?;
@@ -119,7 +122,8 @@ impl F8PitchPlant {
     /// channel in radians, for the pilots' planning.
     ///
     /// # Errors
-    /// Only if Eq. 4.1's constants were non-finite (never).
+    /// Never: Eq. 4.1's pitch-rate constants give a finite J > 0 and B > 0 under
+    /// every reading; the `Result` is [`lti::PitchModel::new`]'s.
     pub fn pitch_model(&self) -> Result<PitchModel> {
         let b = f8::eq_4_1_b();
         let a = f8::eq_4_1_a();

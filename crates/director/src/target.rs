@@ -99,7 +99,10 @@ impl Target {
     /// Checks every parameter.
     ///
     /// # Errors
-    /// Non-finite values, a non-positive speed, period or time constant.
+    /// [`crate::Error::NonFinite`] for a NaN or infinite angle, rate, position,
+    /// speed, heading or manoeuvre parameter; [`crate::Error::InvalidParameter`]
+    /// for a speed, weave period or Gauss-Markov time constant that is not
+    /// positive, or a negative Gauss-Markov standard deviation.
     pub fn validate(&self) -> Result<()> {
         match *self {
             Target::Angular { angle, rate, manoeuvre } => {

@@ -50,7 +50,9 @@ impl PursuitGains {
     /// Gains for a loop with natural frequency `natural_frequency` (rad/s) and damping ratio `damping`.
     ///
     /// # Errors
-    /// A non-positive frequency or negative damping.
+    /// [`crate::Error::NonFinite`] for a NaN or infinite frequency or damping;
+    /// [`crate::Error::InvalidParameter`] for a frequency that is not positive
+    /// or a negative damping.
     pub fn new(natural_frequency: f64, damping: f64) -> Result<Self> {
         positive("natural_frequency", natural_frequency)?;
         non_negative("damping", damping)?;

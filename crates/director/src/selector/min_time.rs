@@ -81,7 +81,11 @@ impl MinTimePilot {
     /// A director who knows his aircraft is `model` with torque limits `torque_min..torque_max`.
     ///
     /// # Errors
-    /// A non-positive decision period, horizon or release error; bad limits.
+    /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidParameter`] for a
+    /// decision period, search horizon or release error that is not positive
+    /// and finite, or a negative capture time; [`crate::Error::Mintime`] for
+    /// torque limits that are not finite or not ordered
+    /// ([`mintime::Error::NonFiniteValue`], [`mintime::Error::BoundsNotOrdered`]).
     pub fn new(settings: MinTimeSettings, model: PitchModel, torque_min: f64, torque_max: f64) -> Result<Self> {
         positive("decision_period", settings.decision_period)?;
         positive("search_horizon", settings.search_horizon)?;
