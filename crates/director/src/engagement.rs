@@ -104,7 +104,8 @@ impl<P: Plant> Engagement<P> {
     ///
     /// # Errors
     /// Non-positive step, duration or speed; a duration, hold, probe time or
-    /// delay that is not a whole number of steps; a bad target.
+    /// delay that is not a whole number of steps or spans more than 10^6 of
+    /// them; a bad target.
     pub fn new(
         settings: EngagementSettings,
         plant: P,

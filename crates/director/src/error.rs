@@ -138,15 +138,24 @@ pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64> {
     Ok(value)
 }
 
-/// The whole number of steps of `dt` in `value`, or [`Error::NotMultipleOfStep`].
+/// The most simulation steps a duration may span. Delay lines and predicted
+/// trajectories hold one value per step, so a bound keeps a finite but huge
+/// delay (1e6 s at dt = 1 ms) from allocating gigabytes or aborting.
+pub(crate) const MAX_STEPS: f64 = 1e6;
+
+/// The whole number of steps of `dt` in `value`: [`Error::NotMultipleOfStep`]
+/// if it is not one, [`Error::InvalidParameter`] beyond [`MAX_STEPS`].
 pub(crate) fn whole_steps(what: &'static str, value: f64, dt: f64) -> Result<usize> {
     non_negative(what, value)?;
     let ratio = value / dt;
     let n = ratio.round();
-    if (ratio - n).abs() > 1e-6 * ratio.max(1.0) || n > 1e9 {
+    if n > MAX_STEPS {
+        return Err(Error::InvalidParameter { what, value, reason: "spans more than 10^6 steps of dt" });
+    }
+    if (ratio - n).abs() > 1e-6 * ratio.max(1.0) {
         return Err(Error::NotMultipleOfStep { what, value, dt });
     }
-    // `n` is a non-negative whole number below 1e9, so the cast is exact.
+    // `n` is a non-negative whole number at most 1e6, so the cast is exact.
     Ok(n as usize)
 }
 

@@ -147,14 +147,23 @@ impl EstimatorConfig {
     ///
     /// # Errors
     /// Non-finite values, negative delays, standard deviations or densities,
-    /// a non-positive horizon step or time constant.
+    /// a prior standard deviation whose square overflows, a non-positive
+    /// horizon step or time constant, a horizon of more than 10^6 steps.
     pub fn new(settings: EstimatorSettings) -> Result<Self> {
         settings.model.validate()?;
         let noise = settings.observation_noise_db.map(NoiseRatio::from_db).transpose()?;
         non_negative("noise_floor", settings.noise_floor)?;
         non_negative("observation_delay", settings.observation_delay)?;
-        non_negative("initial_rate_std", settings.initial_rate_std)?;
-        non_negative("initial_acceleration_std", settings.initial_acceleration_std)?;
+        for (what, std) in [
+            ("initial_rate_std", settings.initial_rate_std),
+            ("initial_acceleration_std", settings.initial_acceleration_std),
+        ] {
+            non_negative(what, std)?;
+            // The filter starts from the variance std^2, which must not overflow.
+            if !(std * std).is_finite() {
+                return Err(crate::Error::InvalidParameter { what, value: std, reason: "its square overflows" });
+            }
+        }
         positive("horizon_step", settings.horizon_step)?;
         non_negative("horizon", settings.horizon)?;
         whole_steps("horizon", settings.horizon, settings.horizon_step)?;
@@ -255,7 +264,7 @@ impl Estimator {
     ///
     /// # Errors
     /// A non-positive `dt`, an observation delay that is not a whole number of
-    /// steps, and discretization failures.
+    /// steps or spans more than 10^6 of them, and discretization failures.
     pub fn new(config: EstimatorConfig, dt: f64) -> Result<Self> {
         positive("dt", dt)?;
         let s = config.settings;

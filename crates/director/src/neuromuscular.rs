@@ -185,7 +185,8 @@ impl Neuromuscular {
     /// plant with `limits`.
     ///
     /// # Errors
-    /// A non-positive `dt`, a reaction delay that is not a whole number of steps.
+    /// A non-positive `dt`, a reaction delay that is not a whole number of steps
+    /// or spans more than 10^6 of them.
     pub fn new(config: NeuromuscularConfig, limits: InputLimits, dt: f64) -> Result<Self> {
         positive("dt", dt)?;
         let s = config.settings;

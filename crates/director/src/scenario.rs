@@ -300,8 +300,10 @@ impl Scenario {
         let place = |e: Error| {
             // A delay that is not a whole number of steps belongs to its own table.
             let section = match &e {
-                Error::NotMultipleOfStep { what: "reaction_delay", .. } => "neuromuscular",
-                Error::NotMultipleOfStep { what: "observation_delay", .. } => "estimator",
+                Error::NotMultipleOfStep { what: "reaction_delay", .. }
+                | Error::InvalidParameter { what: "reaction_delay", .. } => "neuromuscular",
+                Error::NotMultipleOfStep { what: "observation_delay", .. }
+                | Error::InvalidParameter { what: "observation_delay", .. } => "estimator",
                 _ => "engagement",
             };
             e.in_section(section)

@@ -80,7 +80,13 @@ pub fn solved<const P: usize>(
             segments.push((w[1] - w[0], problem.input_at(s, 0.5 * (w[0] + w[1]))?));
         }
     }
-    let residual = problem.residual(s)?.norm();
+    let miss = problem.residual(s)?;
+    // The naive norm overflows for a finite miss beyond about 1e154 (a target
+    // 1e300 away); rescale only then, so ordinary residuals keep their bits.
+    let residual = match miss.norm() {
+        n if n.is_finite() => n,
+        _ => miss.amax() * (miss / miss.amax()).norm(),
+    };
     Ok(Solved {
         schedule: Schedule::new(segments)?,
         switching: s.clone(),

@@ -56,8 +56,10 @@ impl StochasticConfig {
     /// # Errors
     /// [`Error::InvalidTrim`] for a non-finite target, [`Error::InvalidTime`]
     /// for a radius, intensity, horizon or step that is not positive and
-    /// finite (a zero intensity is allowed), or a step that does not divide
-    /// the horizon.
+    /// finite (a zero intensity is allowed), a step that does not divide
+    /// the horizon, or a moving target's time that is not finite;
+    /// [`Error::InvalidTrim`] for a moving target whose position at t = 0
+    /// overflows.
     pub fn new(
         target: PhasePoint,
         motion: TargetMotion,
@@ -71,6 +73,16 @@ impl StochasticConfig {
             if !value.is_finite() {
                 return Err(Error::InvalidTrim { what, value, reason: "finite" });
             }
+        }
+        if let TargetMotion::ConstantVelocity { at_time } = motion
+            && !at_time.is_finite()
+        {
+            return Err(Error::InvalidTime { what: "target time", value: at_time, requirement: "finite" });
+        }
+        // A finite point and time can still put a moving target at infinity at t = 0.
+        let start = motion.at(target, 0.0);
+        if !start.x.is_finite() {
+            return Err(Error::InvalidTrim { what: "target x at t = 0", value: start.x, reason: "finite" });
         }
         for (what, value) in [
             ("position radius", position_radius),
@@ -225,7 +237,11 @@ pub fn covariances(law: &stochreg::Propagator<STATES>) -> Vec<SMatrix<f64, STATE
 
 /// The target-manifold distance sqrt((e_x / a)^2 + (e_v / b)^2) of a state.
 pub fn manifold_distance(config: &StochasticConfig, s: &SVector<f64, STATES>) -> f64 {
-    ((s[0] / config.position_radius).powi(2) + (s[1] / config.velocity_radius).powi(2)).sqrt()
+    let (x, v) = (s[0] / config.position_radius, s[1] / config.velocity_radius);
+    let d = (x.powi(2) + v.powi(2)).sqrt();
+    // The squares overflow beyond about 1e154; hypot does not (and is only
+    // taken there, so ordinary distances keep their bits).
+    if d.is_finite() { d } else { x.hypot(v) }
 }
 
 #[cfg(test)]

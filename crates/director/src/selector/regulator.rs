@@ -66,7 +66,8 @@ impl RegulatorPilot {
     ///
     /// # Errors
     /// A non-positive K, horizon or step, a step that does not divide the
-    /// horizon, and Riccati failures from `stochreg`.
+    /// horizon (or spans more than 10^6 steps), a K so small that the gain
+    /// overflows, and Riccati failures from `stochreg`.
     pub fn new(settings: RegulatorSettings, model: PitchModel) -> Result<Self> {
         positive("weight_k", settings.weight_k)?;
         positive("regulator horizon", settings.horizon)?;
@@ -86,7 +87,15 @@ impl RegulatorPilot {
         })?;
         let riccati = solve_riccati(&regulator, settings.weight_k, RiccatiMethod::Thesis)?;
         let schedule = ControlSchedule::riccati(&regulator, &riccati);
-        let gains = schedule.gains().iter().map(|g| RowVector2::new(g[(0, 0)], g[(0, 1)])).collect();
+        let gains: Vec<_> = schedule.gains().iter().map(|g| RowVector2::new(g[(0, 0)], g[(0, 1)])).collect();
+        // The gain V^-1 B' R / K overflows for a tiny K (a subnormal one) even when R is finite.
+        if gains.iter().any(|g| !g.iter().all(|v| v.is_finite())) {
+            return Err(crate::Error::InvalidParameter {
+                what: "weight_k",
+                value: settings.weight_k,
+                reason: "gives a non-finite Riccati gain",
+            });
+        }
         Ok(Self { settings, model, gains })
     }
 

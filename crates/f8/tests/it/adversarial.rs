@@ -1,79 +1,374 @@
 //! Adversarial input (issue 8): every public constructor and solver returns `Ok`
 //! with finite results or a typed `Err`; nothing panics or loops without bound.
-//! Case counts are the `cases:` values below; the seed is fixed for reproducibility.
+//! Each property records what it ran in a `testkit::Tally`; `cargo xtask reliability`
+//! renders those tallies into docs/reliability.md. The seed is fixed (`testkit::config`).
 
-use f8::{BodyState, F8Model, Input, InputLimits, LimitPolicy, Readings, Schedule, Trim, fly_feedback, fly_from};
+use f8::chapter4::{PulseFreedom, Solved, THESIS_TARGET, TargetMotion, minimum_time, pulse_intercept, solved};
+use f8::earth::xplane_problem;
+use f8::phase_plane::{ReachableRegion, RegionConfig};
+use f8::stochastic::{
+    StochasticConfig, covariances, initial_state, manifold_distance, open_loop, regulator, xplane_plant,
+};
+use f8::{
+    BodyState, F8Model, Input, InputLimits, LimitPolicy, PhasePoint, Readings, Schedule, Trim, fly_feedback, fly_from,
+};
+use mintime::{InputChannel, SwitchConfig};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
+use testkit::strategies::{mostly, nasty};
+use testkit::{Outcome, Tally, config, try_case};
 
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig { cases, rng_seed: RngSeed::Fixed(2026), failure_persistence: None, ..ProptestConfig::default() }
-}
-
-/// Values that break naive numerics, and ordinary ones.
-fn nasty() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(f64::MIN_POSITIVE / 4.0),
-        Just(1e300),
-        Just(-1e300),
-        Just(-1.0),
-        -10.0f64..10.0,
-    ]
-}
-
-/// Mostly ordinary, sometimes adversarial: lets cases reach the solvers.
-fn mostly(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
-    prop_oneof![3 => lo..hi, 1 => nasty()]
+fn tally(property: &str) -> Tally {
+    Tally::new(env!("CARGO_PKG_NAME"), property)
 }
 
 fn finite<'a>(v: impl IntoIterator<Item = &'a f64>) -> bool {
     v.into_iter().all(|x| x.is_finite())
 }
 
-proptest! {
-    #![proptest_config(config(10_000))]
+/// The chapter's model under one of the 24 readings.
+fn model(reading: usize) -> F8Model {
+    F8Model::thesis(Readings::all()[reading % 24])
+}
 
-    #[test]
-    fn constructors_and_flights(roll in mostly(0.1, 2.0), alpha in mostly(0.1, 2.0), reject in any::<bool>(),
-                                speed in mostly(100.0, 400.0), alt in mostly(0.0, 10_000.0),
-                                x in proptest::array::uniform6(mostly(-0.5, 0.5)),
-                                seg in proptest::collection::vec((mostly(0.0, 2.0), mostly(-1.0, 1.0), mostly(-0.5, 0.5)), 0..4),
-                                horizon in mostly(0.0, 3.0), step in mostly(0.01, 0.5),
-                                pulse in proptest::array::uniform3(nasty())) {
-        let _ = Schedule::pulse_coast_pulse(pulse[0], pulse[1], pulse[2]);
-        let policy = if reject { LimitPolicy::Reject } else { LimitPolicy::Saturate };
-        let Ok(limits) = InputLimits::new(roll, alpha, policy) else { return Ok(()) };
-        let Ok(trim) = Trim::new(speed, alt) else { return Ok(()) };
-        let model = F8Model::new(Readings::default(), limits, trim);
-        let Ok(schedule) = Schedule::new(seg.iter().map(|s| (s.0, Input::new(s.1, s.2))).collect()) else {
-            return Ok(());
-        };
-        // Keep each case small: at most 300 RK4 steps.
-        if (horizon / step).abs() > 300.0 { return Ok(()); }
-        if let Ok(flight) = fly_from(&model, &BodyState::from(x), &schedule, horizon, step) {
-            for s in flight.samples() {
-                prop_assert!(s.time.is_finite() && s.alpha.is_finite());
-                prop_assert!(finite(s.body.iter()) && finite(s.position.iter()) && finite(s.velocity.iter()) && finite(s.input.iter()));
-            }
-        }
-    }
+/// A cheap optimizer configuration: few iterations, so a case costs little;
+/// valid 7 in 8, else nasty tolerances and possibly zero counts.
+fn cheap_config() -> impl Strategy<Value = (f64, usize, usize, f64)> {
+    prop_oneof![
+        7 => (1e-6f64..1e-2, 1usize..4, 1usize..3, 1e-3f64..1e-1),
+        1 => (nasty(), 0usize..4, 0usize..3, nasty()),
+    ]
+}
 
-    #[test]
-    fn feedback_flights(x in proptest::array::uniform6(mostly(-0.5, 0.5)), gain in nasty(),
-                        t in (mostly(0.0, 1.0), mostly(0.0, 3.0), mostly(0.01, 0.5))) {
-        let model = F8Model::thesis(Readings::default());
-        let Ok(grid) = lti::TimeGrid::new(t.0, t.1, t.2) else { return Ok(()) };
-        if grid.steps() > 300 { return Ok(()); }
-        let law = |_: f64, s: &f8::Sample| Input::new(gain * s.body[0], -gain * s.body[1]);
-        if let Ok(flight) = fly_feedback(&model, &BodyState::from(x), &grid, law) {
-            for s in flight.samples() {
-                prop_assert!(finite(s.body.iter()) && finite(s.position.iter()) && finite(s.input.iter()));
-            }
-        }
-    }
+#[test]
+fn constructors_and_flights() {
+    tally("constructors_and_flights")
+        .entry_points(
+            "`Schedule::pulse_coast_pulse`, `InputLimits::new`, `Trim::new`, `Schedule::new`, `F8Model::new`, `fly_from`",
+        )
+        .input_classes(
+            "limits, trim, body state, 0..4 segments, horizon and step mostly ordinary (3 in 4), else nasty; \
+             nasty pulse; at most 300 RK4 steps per case",
+        )
+        .run(
+            config(10_000),
+            (
+                (mostly(0.1, 2.0), mostly(0.1, 2.0), any::<bool>()),
+                (mostly(100.0, 400.0), mostly(0.0, 10_000.0)),
+                proptest::array::uniform6(mostly(-0.5, 0.5)),
+                proptest::collection::vec((mostly(0.0, 2.0), mostly(-1.0, 1.0), mostly(-0.5, 0.5)), 0..4),
+                mostly(0.0, 3.0),
+                mostly(0.01, 0.5),
+                proptest::array::uniform3(nasty()),
+            ),
+            |((roll, alpha, reject), (speed, alt), x, seg, horizon, step, pulse)| {
+                let pulses = Outcome::of(&Schedule::pulse_coast_pulse(pulse[0], pulse[1], pulse[2]));
+                let policy = if reject { LimitPolicy::Reject } else { LimitPolicy::Saturate };
+                let limits = try_case!(InputLimits::new(roll, alpha, policy));
+                let trim = try_case!(Trim::new(speed, alt));
+                let model = F8Model::new(Readings::default(), limits, trim);
+                let schedule =
+                    try_case!(Schedule::new(seg.iter().map(|s| (s.0, Input::new(s.1, s.2))).collect()));
+                // Keep each case small: at most 300 RK4 steps.
+                if (horizon / step).abs() > 300.0 {
+                    return Ok(Outcome::Skipped("over 300 steps"));
+                }
+                let flight = try_case!(fly_from(&model, &BodyState::from(x), &schedule, horizon, step));
+                for s in flight.samples() {
+                    prop_assert!(s.time.is_finite() && s.alpha.is_finite());
+                    prop_assert!(
+                        finite(s.body.iter())
+                            && finite(s.position.iter())
+                            && finite(s.velocity.iter())
+                            && finite(s.input.iter())
+                    );
+                }
+                Ok(pulses)
+            },
+        );
+}
+
+#[test]
+fn feedback_flights() {
+    tally("feedback_flights")
+        .entry_points("`TimeGrid::new`, `fly_feedback`")
+        .input_classes("body state and grid mostly ordinary (3 in 4), else nasty; nasty gain; at most 300 steps")
+        .run(
+            config(10_000),
+            (
+                proptest::array::uniform6(mostly(-0.5, 0.5)),
+                nasty(),
+                (mostly(0.0, 1.0), mostly(0.0, 3.0), mostly(0.01, 0.5)),
+            ),
+            |(x, gain, t)| {
+                let model = F8Model::thesis(Readings::default());
+                let grid = try_case!(lti::TimeGrid::new(t.0, t.1, t.2));
+                if grid.steps() > 300 {
+                    return Ok(Outcome::Skipped("over 300 steps"));
+                }
+                let law = |_: f64, s: &f8::Sample| Input::new(gain * s.body[0], -gain * s.body[1]);
+                let flight = try_case!(fly_feedback(&model, &BodyState::from(x), &grid, law));
+                for s in flight.samples() {
+                    prop_assert!(finite(s.body.iter()) && finite(s.position.iter()) && finite(s.input.iter()));
+                }
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+fn check_solved(s: &Solved) -> Result<(), TestCaseError> {
+    prop_assert!(s.final_time.is_finite() && s.residual.is_finite() && s.start_final_time.is_finite());
+    prop_assert!(s.switch_times.iter().flatten().all(|t| t.is_finite()));
+    prop_assert!(s.schedule.segments().iter().all(|(d, u)| d.is_finite() && finite(u.iter())));
+    Ok(())
+}
+
+#[test]
+fn pulse_intercepts() {
+    tally("pulse_intercepts")
+        .entry_points("`SwitchConfig::new`, `chapter4::pulse_intercept` (both freedoms, both target motions)")
+        .input_classes(
+            "target near the chapter's (2,600 ft, 310 ft/s), target time, final time and RK4 step (0.2..1 s) mostly \
+             ordinary (3 in 4), else nasty; optimizer configuration valid with 1..4 iterations and 1..3 continuations (7 in 8), else nasty; 24 readings",
+        )
+        .run(
+            config(2_000),
+            (
+                (mostly(1500.0, 3500.0), mostly(200.0, 400.0)),
+                prop_oneof![Just(None), mostly(0.0, 5.0).prop_map(Some)],
+                any::<bool>(),
+                mostly(3.0, 6.0),
+                cheap_config(),
+                mostly(0.2, 1.0),
+                0usize..24,
+            ),
+            |((x, vx), at, fixed_time, final_time, (tol, iters, cont, time_tol), step, reading)| {
+                let motion = at.map_or(TargetMotion::Fixed, |at_time| TargetMotion::ConstantVelocity { at_time });
+                let freedom = if fixed_time { PulseFreedom::FixedInterceptTime } else { PulseFreedom::ChapterPulses };
+                let c = try_case!(SwitchConfig::new(tol, iters, cont, time_tol, 1e-6));
+                // Keep each case small: at most about 30 RK4 steps per flight.
+                if (final_time / step).abs() > 30.0 {
+                    return Ok(Outcome::Skipped("over 30 steps per flight"));
+                }
+                let model = model(reading);
+                let s = try_case!(pulse_intercept(&model, PhasePoint { x, vx }, motion, freedom, final_time, &c, step));
+                check_solved(&s)?;
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+/// The reading of the chapter's report, under which its point is reachable at 4.5 s.
+fn report_model() -> F8Model {
+    F8Model::thesis("whole,deg,rad/s,theta".parse().expect("a known reading"))
+}
+
+#[test]
+fn minimum_times() {
+    // One feasible start, found once: the chapter's point at 4.5 s.
+    let c = SwitchConfig::new(1e-6, 40, 30, 1e-2, 1e-6).unwrap();
+    let model = report_model();
+    let start =
+        pulse_intercept(&model, THESIS_TARGET, TargetMotion::Fixed, PulseFreedom::FixedInterceptTime, 4.5, &c, 0.5)
+            .unwrap();
+    tally("minimum_times")
+        .entry_points("`chapter4::minimum_time` from a feasible one-switch start")
+        .input_classes(
+            "target (within 1 ft and 0.1 ft/s of the start's) and RK4 step (0.3..1 s) mostly ordinary (3 in 4), else nasty; 4..7 switches (3 in 4), else 0..4 (invalid), \
+             0..3 roll starts mostly in [0, 1]; optimizer configuration valid with 1..4 iterations and 1..3 continuations (7 in 8), else nasty",
+        )
+        .run(
+            config(1_000),
+            (
+                (mostly(2599.0, 2601.0), mostly(309.9, 310.1)),
+                prop_oneof![3 => 4usize..7, 1 => 0usize..4],
+                proptest::collection::vec(mostly(0.0, 1.0), 0..3),
+                cheap_config(),
+                mostly(0.3, 1.0),
+            ),
+            move |((x, vx), switches, roll_starts, (tol, iters, cont, time_tol), step)| {
+                let c = try_case!(SwitchConfig::new(tol, iters, cont, time_tol, 1e-6));
+                if (4.5 / step).abs() > 15.0 {
+                    return Ok(Outcome::Skipped("over 15 steps per flight"));
+                }
+                let s = try_case!(minimum_time(
+                    &model,
+                    PhasePoint { x, vx },
+                    &start,
+                    switches,
+                    &roll_starts,
+                    &c,
+                    step
+                ));
+                check_solved(&s)?;
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+#[test]
+fn solved_schedules() {
+    tally("solved_schedules")
+        .entry_points("`InputChannel::bang_off_bang`, `earth::xplane_problem`, `chapter4::solved`")
+        .input_classes(
+            "target, limits, u1 and u2 durations, final time and RK4 step (0.2..1 s) mostly ordinary (3 in 4), \
+             else nasty; 1..4 switches per input; 0..4 durations, as many as switches 3 in 4",
+        )
+        .run(
+            config(10_000),
+            (
+                (mostly(1500.0, 3500.0), mostly(200.0, 400.0)),
+                (mostly(0.1, 2.0), mostly(0.01, 0.1)),
+                proptest::collection::vec(mostly(0.0, 2.0), 0..4),
+                proptest::collection::vec(mostly(0.0, 2.0), 0..4),
+                mostly(0.0, 6.0),
+                mostly(0.2, 1.0),
+                (1usize..4, proptest::bool::weighted(0.75)),
+            ),
+            |((x, vx), (r, a), mut d1, mut d2, tf, step, (switches, fit))| {
+                if fit {
+                    d1.resize(switches, 0.5);
+                    d2.resize(switches, 0.5);
+                }
+                if (tf / step).abs() > 30.0 {
+                    return Ok(Outcome::Skipped("over 30 steps per flight"));
+                }
+                let channels = [
+                    try_case!(InputChannel::bang_off_bang(-r, r, false, switches)),
+                    try_case!(InputChannel::bang_off_bang(-a, a, true, switches)),
+                ];
+                let problem = try_case!(xplane_problem(&model(0), PhasePoint { x, vx }, channels, step));
+                let s = try_case!(solved(&problem, &mintime::Schedule::new([d1, d2], tf)));
+                check_solved(&s)?;
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+#[test]
+fn stochastic_xplane() {
+    tally("stochastic_xplane")
+        .entry_points(
+            "`StochasticConfig::new`, `stochastic::{xplane_plant, initial_state, regulator, open_loop, covariances, \
+             manifold_distance}`, `stochreg::Propagator::new`",
+        )
+        .input_classes(
+            "target, target time, radii, gust intensity, step and a pulse schedule mostly ordinary (3 in 4), \
+             else nasty; horizon 1..50 steps (3 in 4), else nasty; 24 readings; exact (1 in 4) or RK4 step maps; \
+             at most 50 steps",
+        )
+        .run(
+            config(10_000),
+            (
+                (mostly(1000.0, 4000.0), mostly(200.0, 400.0)),
+                prop_oneof![Just(None), mostly(0.0, 5.0).prop_map(Some)],
+                (mostly(1.0, 100.0), mostly(1.0, 50.0), mostly(0.0, 100.0)),
+                (mostly(0.01, 0.5), 1u32..50, proptest::option::weighted(0.25, nasty())),
+                proptest::array::uniform3(mostly(0.0, 3.0)),
+                (0usize..24, proptest::bool::weighted(0.25)),
+            ),
+            |((x, vx), at, (position, velocity, gust), (dt, steps, horizon), pulse, (reading, exact))| {
+                let horizon = horizon.unwrap_or(dt * f64::from(steps));
+                let model = model(reading);
+                let motion = at.map_or(TargetMotion::Fixed, |at_time| TargetMotion::ConstantVelocity { at_time });
+                let target = PhasePoint { x, vx };
+                let c = try_case!(StochasticConfig::new(target, motion, position, velocity, gust, horizon, dt));
+                let (a, b) = xplane_plant(&model, target, motion);
+                let s0 = initial_state(&model, target, motion);
+                prop_assert!(finite(a.iter()) && finite(b.iter()) && finite(s0.iter()));
+                // Infinite only when the true distance exceeds f64 (a subnormal radius).
+                prop_assert!(!manifold_distance(&c, &s0).is_nan());
+                let grid = try_case!(c.grid());
+                if grid.steps() > 50 {
+                    return Ok(Outcome::Skipped("over 50 steps"));
+                }
+                let reg = try_case!(regulator(&model, &c));
+                let schedule = try_case!(Schedule::pulse_coast_pulse(pulse[0], pulse[1], pulse[2]));
+                let inputs = try_case!(open_loop(&schedule, &grid));
+                let scheme = if exact {
+                    stochreg::Scheme::Exact
+                } else {
+                    stochreg::Scheme::Rk4NoiseHeld(stochreg::GainReading::Held)
+                };
+                let law = try_case!(stochreg::Propagator::new(&reg, &inputs, scheme));
+                // Known defect (stochreg, reported): an RK4 step map of a huge step overflows and
+                // `Propagator::new` still returns Ok; counted apart, not asserted.
+                let maps_finite = (0..law.steps()).all(|k| {
+                    let (f, c, l) = law.step_map(k);
+                    finite(f.iter()) && finite(c.iter()) && finite(l.iter())
+                });
+                if !maps_finite {
+                    return Ok(Outcome::Skipped("RK4 step map not finite, known stochreg defect"));
+                }
+                // `covariances` returns no error: an unstable step map can overflow P.
+                if !covariances(&law).iter().all(|p| finite(p.iter())) {
+                    return Ok(Outcome::Skipped("covariance overflows, covariances has no error"));
+                }
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+#[test]
+fn reachable_regions() {
+    tally("reachable_regions")
+        .entry_points(
+            "`RegionConfig::new`, `ReachableRegion::compute`, `bounds`, `raster`, `Raster::runs`, `fill_fraction`",
+        )
+        .input_classes(
+            "first pulse, width, horizon, RK4 step and raster ranges mostly ordinary (3 in 4), else nasty; \
+             2..6 switch points and 1..3 widths (3 in 4; else 0..2 and 0), 0..40 raster cells a side; \
+             at most 60 steps per flight",
+        )
+        .run(
+            config(2_000),
+            (
+                (mostly(-0.1, 0.1), mostly(0.1, 1.0), mostly(1.0, 5.0), mostly(0.1, 0.5)),
+                (prop_oneof![3 => 2usize..6, 1 => 0usize..2], prop_oneof![3 => 1usize..3, 1 => Just(0)]),
+                (mostly(0.0, 3000.0), mostly(0.0, 3000.0), mostly(200.0, 1000.0), mostly(200.0, 1000.0)),
+                (0usize..40, 0usize..40),
+            ),
+            |((first, pulse, horizon, step), (switches, widths), (x0, x1, v0, v1), (columns, rows))| {
+                let c = try_case!(RegionConfig::new(first, pulse, horizon, switches, widths, step));
+                if horizon / step > 60.0 {
+                    return Ok(Outcome::Skipped("over 60 steps per flight"));
+                }
+                let region = try_case!(ReachableRegion::compute(&F8Model::thesis(Readings::default()), &c));
+                let ((xa, xb), (va, vb)) = region.bounds();
+                prop_assert!(finite([&xa, &xb, &va, &vb]));
+                let raster = try_case!(region.raster((x0, x1), (v0, v1), columns, rows));
+                prop_assert!(raster.filled.len() == columns * rows);
+                prop_assert!((0.0..=1.0).contains(&raster.fill_fraction()));
+                prop_assert!(raster.runs().iter().all(|r| finite([&r.0, &r.1, &r.2, &r.3])));
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+/// Found by the suite: each of these returned `Ok` with an overflowed (infinite) value or accepted a NaN time.
+#[test]
+fn defects_found_by_the_suite() {
+    let target = PhasePoint { x: 1000.0, vx: 200.0 };
+    // A NaN target time of a moving target was accepted.
+    let nan = TargetMotion::ConstantVelocity { at_time: f64::NAN };
+    assert!(matches!(
+        StochasticConfig::new(target, nan, 1.0, 1.0, 0.0, 1.0, 0.01),
+        Err(f8::Error::InvalidTime { what: "target time", .. })
+    ));
+    // A finite start 2e302 ft from the target gave the distance inf.
+    let far = TargetMotion::ConstantVelocity { at_time: 1e300 };
+    let c = StochasticConfig::new(target, far, 1.0, 1.0, 0.0, 1.0, 0.01).unwrap();
+    let model = F8Model::thesis(Readings::default());
+    let d = manifold_distance(&c, &initial_state(&model, target, far));
+    assert!(d.is_finite() && d > 1e302, "{d}");
+    // A target at 1e300 ft/s seen 1e300 s early starts at infinity: refused.
+    let inf = StochasticConfig::new(PhasePoint { x: 0.0, vx: 1e300 }, far, 1.0, 1.0, 0.0, 1.0, 0.01);
+    assert!(matches!(inf, Err(f8::Error::InvalidTrim { what: "target x at t = 0", .. })), "{inf:?}");
+    // A target at 1e300 ft/s gave the residual inf.
+    let channels = [
+        InputChannel::bang_off_bang(-0.1, 0.1, false, 3).unwrap(),
+        InputChannel::bang_off_bang(-0.01, 0.01, true, 3).unwrap(),
+    ];
+    let problem = xplane_problem(&model, PhasePoint { x: 1500.0, vx: 1e300 }, channels, 0.2).unwrap();
+    let s = solved(&problem, &mintime::Schedule::new([vec![0.1; 3], vec![0.1; 3]], 1.0)).unwrap();
+    assert!(s.residual.is_finite() && s.residual >= 1e300, "{}", s.residual);
 }

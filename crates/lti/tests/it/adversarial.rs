@@ -6,81 +6,107 @@ use std::ops::ControlFlow;
 use lti::{PitchModel, StateSpace, TimeGrid, discretize_noise, transition_matrix};
 use nalgebra::{Matrix2, Vector1, Vector2};
 use proptest::prelude::*;
+use testkit::strategies::nasty_with_max as nasty;
+use testkit::{Outcome, Tally, config, try_case};
 
-/// Values that break naive numerics.
-fn nasty() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(f64::MIN_POSITIVE / 4.0),
-        Just(1e300),
-        Just(-1e300),
-        Just(f64::MAX),
-        -10.0f64..10.0,
-    ]
+/// Cases per property: the issue asks for at least 10,000 per public solver.
+const CASES: u32 = 10_000;
+
+/// What every property draws, in the table's words.
+const CLASSES: &str = "NaN, +-inf, 0, -0, subnormal, +-1e300, -1, `f64::MAX`, uniform [-10, 10], in every entry";
+
+fn tally(property: &str) -> Tally {
+    Tally::new(env!("CARGO_PKG_NAME"), property)
 }
 
 fn all_finite<I: IntoIterator<Item = f64>>(values: I) -> bool {
     values.into_iter().all(f64::is_finite)
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(500))]
-
-    #[test]
-    fn transition_matrix_never_panics(v in proptest::array::uniform4(nasty()), t in nasty()) {
-        let a = Matrix2::from_row_slice(&v);
-        if let Ok(phi) = transition_matrix(&a, t) {
+#[test]
+fn transition_matrix_never_panics() {
+    tally("transition_matrix_never_panics")
+        .entry_points("`transition_matrix`")
+        .input_classes(&format!("{CLASSES} and t"))
+        .run(config(CASES), (proptest::array::uniform4(nasty()), nasty()), |(v, t)| {
+            let phi = try_case!(transition_matrix(&Matrix2::from_row_slice(&v), t));
             prop_assert!(all_finite(phi.iter().copied()));
-        }
-    }
+            Ok(Outcome::Ok)
+        });
+}
 
-    #[test]
-    fn state_space_and_discretization_never_panic(v in proptest::array::uniform6(nasty()), dt in nasty(), w in nasty()) {
-        let a = Matrix2::new(v[0], v[1], v[2], v[3]);
-        let b = Vector2::new(v[4], v[5]);
-        if let Ok(plant) = StateSpace::new(a, b) {
-            if let Ok(d) = plant.discretize(dt) {
+#[test]
+fn state_space_and_discretization_never_panic() {
+    tally("state_space_and_discretization_never_panic")
+        .entry_points(
+            "`StateSpace::new`, `discretize`, `with_noise`, `discretize_noise`, `NoiseDiscrete::factor`, `response`",
+        )
+        .input_classes(&format!("{CLASSES}, dt and the noise intensity"))
+        .run(config(CASES), (proptest::array::uniform6(nasty()), nasty(), nasty()), |(v, dt, w)| {
+            let a = Matrix2::new(v[0], v[1], v[2], v[3]);
+            let b = Vector2::new(v[4], v[5]);
+            let plant = try_case!(StateSpace::new(a, b));
+            let discrete = plant.discretize(dt);
+            if let Ok(d) = &discrete {
                 prop_assert!(all_finite(d.phi.iter().chain(d.gamma.iter()).copied()));
             }
-            if let Ok(noisy) = plant.with_noise(Matrix2::identity(), Matrix2::identity() * w)
-                && let Ok(nd) = discretize_noise(noisy.a(), noisy.diffusion().unwrap_or(&Matrix2::zeros()), dt)
-            {
-                prop_assert!(all_finite(nd.covariance.iter().chain(nd.factor().iter()).copied()));
-            }
-            if let Ok(x) = plant.response(&Vector2::new(w, dt), &Vector1::new(w), dt) {
-                prop_assert!(all_finite(x.iter().copied()));
-            }
-        }
-    }
-
-    #[test]
-    fn pitch_model_never_panics(j in nasty(), b in nasty(), x in proptest::array::uniform2(nasty()), u in nasty(), t in nasty()) {
-        if let Ok(p) = PitchModel::new(j, b) {
-            if let Ok(phi) = p.transition(t) {
-                prop_assert!(all_finite(phi.iter().copied()));
-            }
-            if let Ok(x) = p.response(&Vector2::from(x), u, t) {
-                prop_assert!(all_finite(x.iter().copied()));
-            }
-        }
-    }
-
-    #[test]
-    fn grids_and_rk4_never_panic(t0 in nasty(), tf in nasty(), dt in nasty(), x0 in nasty()) {
-        if let Ok(grid) = TimeGrid::new(t0, tf, dt) {
-            prop_assert!(grid.dt() > 0.0 && grid.tf().is_finite());
-            if grid.steps() <= 10_000 {
-                let r = lti::integrate(&grid, &Vector1::new(x0), |_, x| x * 2.0, |_, _, _| ControlFlow::Continue(()));
-                if let Ok(x) = r {
-                    prop_assert!(x[0].is_finite());
+            let noisy = plant.with_noise(Matrix2::identity(), Matrix2::identity() * w);
+            let mut noise = Outcome::of(&noisy);
+            if let Ok(noisy) = &noisy {
+                let nd = discretize_noise(noisy.a(), noisy.diffusion().unwrap_or(&Matrix2::zeros()), dt);
+                if let Ok(nd) = &nd {
+                    prop_assert!(all_finite(nd.covariance.iter().chain(nd.factor().iter()).copied()));
                 }
+                noise = Outcome::of(&nd);
             }
-        }
-    }
+            let response = plant.response(&Vector2::new(w, dt), &Vector1::new(w), dt);
+            if let Ok(x) = &response {
+                prop_assert!(all_finite(x.iter().copied()));
+            }
+            Ok(Outcome::of(&discrete).then(noise).then(Outcome::of(&response)))
+        });
+}
+
+#[test]
+fn pitch_model_never_panics() {
+    tally("pitch_model_never_panics")
+        .entry_points("`PitchModel::new`, `transition`, `response`")
+        .input_classes(&format!("{CLASSES}: J, B, state, torque and t"))
+        .run(
+            config(CASES),
+            (nasty(), nasty(), proptest::array::uniform2(nasty()), nasty(), nasty()),
+            |(j, b, x, u, t)| {
+                let p = try_case!(PitchModel::new(j, b));
+                let phi = p.transition(t);
+                if let Ok(phi) = &phi {
+                    prop_assert!(all_finite(phi.iter().copied()));
+                }
+                let response = p.response(&Vector2::from(x), u, t);
+                if let Ok(x) = &response {
+                    prop_assert!(all_finite(x.iter().copied()));
+                }
+                Ok(Outcome::of(&phi).then(Outcome::of(&response)))
+            },
+        );
+}
+
+#[test]
+fn grids_and_rk4_never_panic() {
+    tally("grids_and_rk4_never_panic")
+        .entry_points("`TimeGrid::new`, `integrate` (x' = 2 x, diverging)")
+        .input_classes(&format!("{CLASSES}: t0, tf, dt and x0"))
+        .run(config(CASES), (nasty(), nasty(), nasty(), nasty()), |(t0, tf, dt, x0)| {
+            let grid = try_case!(TimeGrid::new(t0, tf, dt));
+            prop_assert!(grid.dt() > 0.0 && grid.tf().is_finite());
+            if grid.steps() > 10_000 {
+                return Ok(Outcome::Skipped("grid over 10,000 steps"));
+            }
+            let r = lti::integrate(&grid, &Vector1::new(x0), |_, x| x * 2.0, |_, _, _| ControlFlow::Continue(()));
+            if let Ok(x) = &r {
+                prop_assert!(x[0].is_finite());
+            }
+            Ok(Outcome::of(&r))
+        });
 }
 
 #[test]
