@@ -50,7 +50,10 @@ fn check_square(what: &'static str, m: &DMatrix<f64>, n: usize) -> Result<()> {
 /// Solves the Lyapunov equation F^T X + X F = -C by its Kronecker form (small n).
 ///
 /// # Errors
-/// [`Error::Singular`] if F and -F share an eigenvalue.
+/// [`Error::DimensionMismatch`] if F is not square or C is not of F's size;
+/// [`Error::Lti`] ([`lti::Error::NonFiniteEntry`]) for a NaN or infinite entry;
+/// [`Error::Singular`] if F and -F share an eigenvalue (or the solution
+/// overflows).
 pub fn solve_lyapunov(f: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let n = f.nrows();
     check_square("Lyapunov F", f, n)?;
@@ -92,8 +95,10 @@ fn spectral_abscissa(m: &DMatrix<f64>) -> f64 {
 /// (A - G X_k)^T X_{k+1} + X_{k+1} (A - G X_k) = -(Q + X_k G X_k).
 ///
 /// # Errors
-/// [`Error::NotStable`] if A - G X0 is not stable, [`Error::NotConverged`]
-/// when the iteration limit is reached, and the errors of [`solve_lyapunov`].
+/// [`Error::DimensionMismatch`] if A is not square or G, Q or X0 is not of its
+/// size; [`Error::Lti`] for a non-finite entry; [`Error::NotStable`] if
+/// A - G X0 is not stable; [`Error::Singular`] from [`solve_lyapunov`];
+/// [`Error::NotConverged`] when the iteration limit is reached.
 pub fn newton_kleinman(
     a: &DMatrix<f64>,
     g: &DMatrix<f64>,
@@ -136,9 +141,11 @@ pub fn newton_kleinman(
 /// Newton-Kleinman steps then polish it to full accuracy.
 ///
 /// # Errors
-/// Dimension mismatches, non-finite entries, [`Error::Singular`] when the
+/// [`Error::DimensionMismatch`] if A is not square or G or Q is not of its
+/// size; [`Error::Lti`] for a non-finite entry; [`Error::Singular`] when the
 /// Hamiltonian has eigenvalues on the imaginary axis (no stabilizing
-/// solution), [`Error::NotConverged`] at the iteration limits.
+/// solution); [`Error::NotConverged`] at the sign-function or Newton limits;
+/// [`Error::NotStable`] if the sign-function estimate does not stabilize.
 ///
 /// # Example
 /// ```
@@ -202,7 +209,10 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, config: 
 /// A, G = B V^-1 B^T / K, Q = the state weight of Eq. 3.8.
 ///
 /// # Errors
-/// As [`solve_care`].
+/// [`Error::WeightNotPositive`] for a K that is not positive and finite, then
+/// as [`solve_care`] ([`Error::Singular`], [`Error::NotConverged`],
+/// [`Error::NotStable`], and [`Error::Lti`] if G = S / K overflows for a tiny K;
+/// a validated regulator has no dimension errors).
 pub fn regulator_care<const N: usize, const M: usize>(
     reg: &crate::Regulator<N, M>,
     k: f64,

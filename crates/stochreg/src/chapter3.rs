@@ -23,7 +23,9 @@ pub const K_GRID: [f64; 6] = [0.6, 1.897_366_596_101_028, 6.0, 18.973_665_961_01
 /// The example with step `dt` and the noise of Eq. 3.3 (W = I).
 ///
 /// # Errors
-/// [`crate::Error::Lti`] if `dt` does not divide 3 s.
+/// [`crate::Error::Lti`] from the grid: [`lti::Error::StepNotPositive`] for a
+/// zero, negative or non-finite `dt`, [`lti::Error::StepDoesNotDivide`] if
+/// `dt` does not divide 3 s, [`lti::Error::InvalidHorizon`] for more than 1e12 steps.
 pub fn regulator(dt: f64) -> Result<Regulator<2, 1>> {
     regulator_with_noise(dt, Noise::Eq33)
 }
@@ -31,7 +33,10 @@ pub fn regulator(dt: f64) -> Result<Regulator<2, 1>> {
 /// The example with another noise intensity.
 ///
 /// # Errors
-/// As [`Regulator::new`].
+/// As [`regulator`] for `dt`; for `noise`, as [`Regulator::new`]:
+/// [`crate::Error::InvalidParameter`] for a negative or non-finite scale,
+/// [`crate::Error::Lti`] for a diffusion with a non-finite entry or that is not
+/// symmetric positive semi-definite.
 pub fn regulator_with_noise(dt: f64, noise: Noise<2>) -> Result<Regulator<2, 1>> {
     Regulator::new(RegulatorSpec {
         a: Matrix2::new(0.0, 1.0, -2.0, -3.0),
@@ -49,7 +54,7 @@ pub fn regulator_with_noise(dt: f64, noise: Noise<2>) -> Result<Regulator<2, 1>>
 /// The worked example's target: sqrt(x1^2 + x2^2) / 0.1 <= 3.
 ///
 /// # Errors
-/// Never for these constants; the `Result` is [`Target::new`]'s.
+/// Never: r = 0.1 and rho0 = 3 pass [`Target::new`]'s checks; the `Result` is its.
 pub fn target() -> Result<Target> {
     Target::new(RADIUS, RHO0, Metric::Distance)
 }
@@ -57,7 +62,7 @@ pub fn target() -> Result<Target> {
 /// The closed loop of u_K with the thesis's Riccati integration on the regulator's grid.
 ///
 /// # Errors
-/// Riccati and discretization errors.
+/// As [`propagator_with`] with [`RiccatiMethod::Thesis`].
 pub fn propagator(reg: &Regulator<2, 1>, k: f64, scheme: Scheme) -> Result<Propagator<2>> {
     propagator_with(reg, k, RiccatiMethod::Thesis, scheme)
 }
@@ -65,7 +70,11 @@ pub fn propagator(reg: &Regulator<2, 1>, k: f64, scheme: Scheme) -> Result<Propa
 /// The closed loop of u_K with a chosen Riccati integration.
 ///
 /// # Errors
-/// Riccati and discretization errors.
+/// From [`solve_riccati`]: [`crate::Error::WeightNotPositive`] for a K that is
+/// not positive and finite, [`crate::Error::RiccatiEscape`] when R(t) escapes,
+/// [`crate::Error::NotConverged`] or [`crate::Error::InvalidParameter`] for the
+/// converged method; from [`Propagator::new`]: [`crate::Error::Lti`] when a
+/// step's discretization fails (under [`Scheme::Exact`]).
 pub fn propagator_with(reg: &Regulator<2, 1>, k: f64, riccati: RiccatiMethod, scheme: Scheme) -> Result<Propagator<2>> {
     let sol = solve_riccati(reg, k, riccati)?;
     Propagator::new(reg, &ControlSchedule::riccati(reg, &sol), scheme)
@@ -76,7 +85,7 @@ pub fn propagator_with(reg: &Regulator<2, 1>, k: f64, riccati: RiccatiMethod, sc
 /// rayon pool. Returns the tally (hits, sample-steps).
 ///
 /// # Errors
-/// [`crate::Error::InvalidCount`] for zero samples.
+/// [`crate::Error::InvalidCount`] for zero samples (the fixed K = 60 law itself cannot fail).
 pub fn benchmark_run(samples: u64, seed: u64) -> Result<Tally> {
     let reg = regulator(THESIS_STEP)?;
     let law = propagator(&reg, 60.0, Scheme::Rk4NoiseHeld(crate::GainReading::Held))?;
@@ -90,8 +99,12 @@ pub fn benchmark_run(samples: u64, seed: u64) -> Result<Tally> {
 /// Kolmogorov-equation solver should agree with.
 ///
 /// # Errors
-/// [`crate::Error::WeightNotPositive`], [`crate::Error::InvalidCount`] for zero
-/// substeps or samples, and the Riccati errors.
+/// [`crate::Error::WeightNotPositive`] for a K that is not positive and finite;
+/// [`crate::Error::InvalidCount`] for zero substeps, a substep count that
+/// overflows, or zero samples; [`crate::Error::Lti`] for a refined grid of
+/// more than 1e12 steps or a failed discretization; and the errors of
+/// [`solve_riccati`] with [`RiccatiMethod::CONVERGED`]
+/// ([`crate::Error::RiccatiEscape`], [`crate::Error::NotConverged`]).
 pub fn continuous_probability(k: f64, substeps: usize, samples: u64, seed: u64) -> Result<crate::Interval> {
     let fine = regulator(THESIS_STEP)?.refined(substeps)?;
     let law = propagator_with(&fine, k, RiccatiMethod::CONVERGED, Scheme::Exact)?;

@@ -98,8 +98,12 @@ fn energy_on_grid<const N: usize, const M: usize>(
 /// The noise-free energy of u_K in the three forms of [`EnergyForm`].
 ///
 /// # Errors
-/// [`Error::WeightNotPositive`] for a bad K, the Riccati errors, and
-/// [`Error::NotConverged`] when the converged method runs out of doublings.
+/// [`Error::WeightNotPositive`] for a K that is not positive and finite;
+/// [`Error::InvalidParameter`] for a converged-method tolerance that is not
+/// positive and finite; the errors of [`solve_riccati`]
+/// ([`Error::RiccatiEscape`], [`Error::NotConverged`]) and of
+/// [`Propagator::new`]; [`Error::Lti`] when a refined grid would exceed 1e12
+/// steps; and [`Error::NotConverged`] when the converged method runs out of doublings.
 ///
 /// # Example
 /// ```
@@ -120,6 +124,14 @@ pub fn energy<const N: usize, const M: usize>(
         }
         EnergyMethod::Converged { tolerance, max_doublings } => {
             let tolerance = finite("energy tolerance", tolerance)?;
+            if tolerance <= 0.0 {
+                // A zero or negative tolerance can never be met: every doubling would run.
+                return Err(Error::InvalidParameter {
+                    what: "energy tolerance",
+                    value: tolerance,
+                    reason: "must be > 0",
+                });
+            }
             let mut previous = energy_on_grid(reg, k, RiccatiMethod::CONVERGED, SMOOTH)?;
             let mut change = f64::INFINITY;
             for d in 1..=max_doublings {
@@ -132,6 +144,21 @@ pub fn energy<const N: usize, const M: usize>(
                 }
             }
             Err(Error::NotConverged { method: "energy grid refinement", iterations: max_doublings, change, tolerance })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn converged_energy_needs_a_positive_tolerance() {
+        // A zero tolerance can never be met: it used to run every doubling (exponential work).
+        let reg = crate::chapter3::regulator(0.1).unwrap();
+        for tolerance in [0.0, -1.0, f64::NAN] {
+            let r = energy(&reg, 1.0, EnergyMethod::Converged { tolerance, max_doublings: 70 });
+            assert!(matches!(r, Err(Error::InvalidParameter { what: "energy tolerance", .. })), "{tolerance}: {r:?}");
         }
     }
 }

@@ -24,7 +24,7 @@ impl Interval {
 /// The standard normal quantile for a two-sided level (0.95 gives 1.959964).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for a level outside (0, 1).
+/// [`Error::InvalidParameter`] for a level outside (0, 1) or NaN.
 pub fn normal_quantile_two_sided(level: f64) -> Result<f64> {
     if !(level > 0.0 && level < 1.0) {
         return Err(Error::InvalidParameter { what: "confidence level", value: level, reason: "must be in (0, 1)" });
@@ -117,7 +117,8 @@ fn check_counts(successes: u64, trials: u64) -> Result<()> {
 /// Wilson's score interval for a binomial proportion.
 ///
 /// # Errors
-/// Zero trials, more successes than trials, a level outside (0, 1).
+/// [`Error::InvalidCount`] for zero trials or more successes than trials;
+/// [`Error::InvalidParameter`] for a level outside (0, 1) or NaN.
 pub fn wilson(successes: u64, trials: u64, level: f64) -> Result<Interval> {
     check_counts(successes, trials)?;
     let z = normal_quantile_two_sided(level)?;
@@ -214,7 +215,8 @@ fn beta_quantile(a: f64, b: f64, target: f64) -> f64 {
 /// The exact (Clopper-Pearson) interval for a binomial proportion.
 ///
 /// # Errors
-/// As [`wilson`].
+/// As [`wilson`]: [`Error::InvalidCount`] for zero trials or more successes
+/// than trials, [`Error::InvalidParameter`] for a level outside (0, 1).
 pub fn clopper_pearson(successes: u64, trials: u64, level: f64) -> Result<Interval> {
     check_counts(successes, trials)?;
     normal_quantile_two_sided(level)?;
@@ -230,7 +232,9 @@ pub fn clopper_pearson(successes: u64, trials: u64, level: f64) -> Result<Interv
 /// both, `only_a` under a only, `only_b` under b only, of `trials`.
 ///
 /// # Errors
-/// Zero trials, counts that do not fit in `trials`, a bad level.
+/// [`Error::InvalidCount`] for zero trials or `both + only_a + only_b` above
+/// `trials` (overflow included); [`Error::InvalidParameter`] for a level
+/// outside (0, 1).
 pub fn paired_difference(both: u64, only_a: u64, only_b: u64, trials: u64, level: f64) -> Result<Interval> {
     let sum = both.checked_add(only_a).and_then(|s| s.checked_add(only_b)).unwrap_or(u64::MAX);
     check_counts(sum, trials)?;
@@ -255,8 +259,9 @@ pub fn paired_difference(both: u64, only_a: u64, only_b: u64, trials: u64, level
 /// The normal (central limit) interval for a mean from its sum and sum of squares.
 ///
 /// # Errors
-/// Zero count, a bad level; [`Error::InvalidParameter`] for a non-finite sum or sum of
-/// squares, or an interval that overflows.
+/// [`Error::InvalidCount`] for a zero count; [`Error::InvalidParameter`] for a
+/// non-finite sum or sum of squares, a level outside (0, 1), or an interval
+/// whose ends overflow.
 pub fn mean_interval(sum: f64, sumsq: f64, count: u64, level: f64) -> Result<Interval> {
     if count == 0 {
         return Err(Error::InvalidCount { what: "count", value: 0, reason: "must be >= 1" });

@@ -104,11 +104,15 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
     /// Validates a problem.
     ///
     /// # Errors
-    /// Non-finite entries ([`Error::Lti`]), a-tilde^-1 or U not symmetric positive
-    /// definite ([`Error::NotPositiveDefinite`]), an a-tilde block larger than the
-    /// state ([`Error::DimensionMismatch`]), a negative noise scale or a diffusion
-    /// that is not symmetric PSD, and the grid errors of [`lti::TimeGrid::new`]
-    /// (a step that does not divide the horizon).
+    /// [`Error::Lti`] ([`lti::Error::NonFiniteEntry`]) for a NaN or infinite entry
+    /// of A, B, x0, a-tilde^-1 or U; [`Error::DimensionMismatch`] for an a-tilde
+    /// block that is empty, larger than the state or not square;
+    /// [`Error::NotPositiveDefinite`] for an a-tilde^-1 or U that is not
+    /// symmetric positive definite; [`Error::Singular`] if V cannot be inverted;
+    /// [`Error::InvalidParameter`] for a negative or non-finite noise scale;
+    /// [`Error::Lti`] for a diffusion that is not symmetric positive
+    /// semi-definite, and for the grid ([`lti::TimeGrid::new`]: a non-finite
+    /// time, a bad step, or a step that does not divide the horizon).
     pub fn new(spec: RegulatorSpec<N, M>) -> Result<Self> {
         lti::finite_matrix("A", &spec.a)?;
         lti::finite_matrix("B", &spec.b)?;
@@ -160,13 +164,19 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
     /// The same problem on a grid with step `dt / substeps`.
     ///
     /// # Errors
-    /// [`Error::InvalidCount`] for zero substeps.
+    /// [`Error::InvalidCount`] for zero substeps or a step count (steps times
+    /// substeps) that overflows `usize`; [`Error::Lti`] with
+    /// [`lti::Error::InvalidHorizon`] for more than 1e12 steps in all.
     pub fn refined(&self, substeps: usize) -> Result<Self> {
         if substeps == 0 {
             return Err(Error::InvalidCount { what: "substeps", value: 0, reason: "must be >= 1" });
         }
-        let grid =
-            lti::TimeGrid::from_steps(self.grid.t0(), self.grid.dt() / substeps as f64, self.grid.steps() * substeps)?;
+        let steps = self.grid.steps().checked_mul(substeps).ok_or(Error::InvalidCount {
+            what: "substeps",
+            value: substeps as u64,
+            reason: "steps times substeps overflows",
+        })?;
+        let grid = lti::TimeGrid::from_steps(self.grid.t0(), self.grid.dt() / substeps as f64, steps)?;
         Ok(Self { grid, ..self.clone() })
     }
 
@@ -234,7 +244,7 @@ impl Target {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for a radius that is not positive and finite
-    /// or a rho0 that is negative or not finite.
+    /// or a rho0 that is negative or not finite (NaN and infinities included).
     pub fn new(radius: f64, rho0: f64, metric: Metric) -> Result<Self> {
         let radius = finite("r", radius)?;
         if radius <= 0.0 {
@@ -275,8 +285,23 @@ impl Target {
     /// The same target with another rho0.
     ///
     /// # Errors
-    /// As [`Target::new`].
+    /// [`Error::InvalidParameter`] for a rho0 that is negative or not finite.
     pub fn with_rho0(&self, rho0: f64) -> Result<Self> {
         Self::new(self.radius, rho0, self.metric)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Error, chapter3};
+
+    #[test]
+    fn refined_step_count_overflow_is_an_error() {
+        // 30 steps times usize::MAX substeps used to overflow (a panic in debug builds).
+        let reg = chapter3::regulator(0.1).unwrap();
+        assert!(matches!(reg.refined(usize::MAX), Err(Error::InvalidCount { what: "substeps", .. })));
+        assert!(matches!(reg.refined(1 << 40), Err(Error::Lti(lti::Error::InvalidHorizon { .. }))));
+        assert!(matches!(reg.refined(0), Err(Error::InvalidCount { .. })));
+        assert_eq!(reg.refined(4).unwrap().grid().steps(), 120);
     }
 }

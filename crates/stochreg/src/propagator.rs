@@ -60,7 +60,11 @@ impl<const N: usize> Propagator<N> {
     ///
     /// # Errors
     /// [`Error::ScheduleLength`] if the schedule's grid differs from the
-    /// regulator's, and the discretization errors of `lti`.
+    /// regulator's in step or step count; [`Error::Lti`] from `lti`'s
+    /// discretizations: for a Q that fails [`lti::discretize_noise`]'s checks,
+    /// and under [`Scheme::Exact`] for a closed loop A - B G_k with an
+    /// overflowing entry ([`lti::Error::NonFiniteEntry`]) or exponential
+    /// ([`lti::Error::ExponentialOverflow`]).
     pub fn new<const M: usize>(
         reg: &Regulator<N, M>,
         schedule: &ControlSchedule<N, M>,
@@ -165,6 +169,9 @@ impl<const N: usize> Propagator<N> {
     }
 
     /// The map of step `k`: (F_k, c_k, L_k).
+    ///
+    /// # Panics
+    /// If `k >= steps()`, as indexing does.
     pub fn step_map(&self, k: usize) -> (SMatrix<f64, N, N>, SVector<f64, N>, SMatrix<f64, N, N>) {
         let f = SMatrix::<f64, N, N>::from_fn(|r, c| self.f[k][r][c]);
         let l = SMatrix::<f64, N, N>::from_fn(|r, c| self.l[k][r][c]);

@@ -200,7 +200,9 @@ impl<const N: usize, const M: usize> ControlSchedule<N, M> {
     /// (`grid.steps() + 1` of each).
     ///
     /// # Errors
-    /// [`Error::ScheduleLength`] for the wrong count, [`Error::Lti`] for non-finite entries.
+    /// [`Error::ScheduleLength`] when `gains` or `feedforward` does not hold
+    /// `grid.steps() + 1` values; [`Error::Lti`] ([`lti::Error::NonFiniteEntry`])
+    /// for a NaN or infinite entry.
     pub fn new(grid: lti::TimeGrid, gains: Vec<SMatrix<f64, M, N>>, feedforward: Vec<SVector<f64, M>>) -> Result<Self> {
         for list_len in [gains.len(), feedforward.len()] {
             if list_len != grid.steps() + 1 {
@@ -220,7 +222,8 @@ impl<const N: usize, const M: usize> ControlSchedule<N, M> {
     /// deterministic bang-bang schedule whose probability under noise is wanted.
     ///
     /// # Errors
-    /// As [`ControlSchedule::new`].
+    /// As [`ControlSchedule::new`]: [`Error::ScheduleLength`] for a count other
+    /// than `grid.steps() + 1`, [`Error::Lti`] for a non-finite input.
     pub fn open_loop(grid: lti::TimeGrid, inputs: Vec<SVector<f64, M>>) -> Result<Self> {
         let gains = vec![SMatrix::zeros(); inputs.len()];
         Self::new(grid, gains, inputs)
@@ -239,6 +242,10 @@ impl<const N: usize, const M: usize> ControlSchedule<N, M> {
         &self.feedforward
     }
     /// u at grid point `k` for the state `x`.
+    ///
+    /// # Panics
+    /// If `k > grid().steps()`, as indexing does: the schedule has
+    /// `grid().steps() + 1` points.
     pub fn control(&self, k: usize, x: &SVector<f64, N>) -> SVector<f64, M> {
         self.feedforward[k] - self.gains[k] * x
     }

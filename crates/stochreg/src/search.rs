@@ -37,8 +37,9 @@ impl SearchConfig {
     /// `golden_iterations` golden-section steps after the grid.
     ///
     /// # Errors
-    /// [`Error::WeightNotPositive`] for a bad K, [`Error::InvalidCount`] for a
-    /// grid of fewer than three, [`Error::InvalidParameter`] if it is not increasing.
+    /// [`Error::WeightNotPositive`] for a K that is not positive and finite,
+    /// [`Error::InvalidCount`] for a grid of fewer than three,
+    /// [`Error::InvalidParameter`] if it is not strictly increasing.
     pub fn new(k_grid: Vec<f64>, mc: McConfig, golden_iterations: usize) -> Result<Self> {
         for &k in &k_grid {
             crate::riccati::check_k(k)?;
@@ -84,7 +85,8 @@ impl SearchConfig {
     /// How P is read off the samples; the sigma-based rules keep every sigma.
     ///
     /// # Errors
-    /// As [`McConfig::keeping_sigmas`] for the sigma-based rules.
+    /// [`Error::InvalidCount`] for a sigma-based rule when the sample count
+    /// exceeds [`crate::MAX_KEPT_SIGMAS`] ([`McConfig::keeping_sigmas`]).
     pub fn with_rule(self, rule: ProbabilityRule) -> Result<Self> {
         let mc = if rule == ProbabilityRule::Count { self.mc } else { self.mc.keeping_sigmas()? };
         Ok(Self { rule, mc, ..self })
@@ -170,7 +172,14 @@ fn evaluations<const N: usize, const M: usize>(
 /// compares J at the best K with its grid neighbours by paired intervals.
 ///
 /// # Errors
-/// The errors of the Riccati solution, energy, simulation and statistics.
+/// For each K evaluated: the errors of [`solve_riccati`]
+/// ([`Error::RiccatiEscape`], [`Error::NotConverged`],
+/// [`Error::InvalidParameter`]), of [`Propagator::new`] ([`Error::Lti`]), and of
+/// [`energy`] under the configured method; from the Monte Carlo pass,
+/// [`Error::ScheduleLength`] if the laws differ in step count; from the
+/// statistics, [`Error::InvalidParameter`] for a non-finite sigma and
+/// [`Error::Singular`] when [`ProbabilityRule::Parabola`] meets fewer than
+/// three distinct sigma values.
 pub fn direct_search<const N: usize, const M: usize>(
     reg: &Regulator<N, M>,
     config: &SearchConfig,

@@ -67,7 +67,12 @@ impl EmpiricalCurve {
     /// between the two X(j) bracketing rho the value (N - j + 1)/N is
     /// interpolated linearly; 1 at or above X(1), and below X(N) linearly
     /// down to 0 at sigma = 0 (the curve's natural origin, as sigma >= 0).
+    /// A NaN `rho` gives NaN.
     pub fn interpolate(&self, rho: f64) -> f64 {
+        if rho.is_nan() {
+            // No bracket holds NaN: the search below would find index 0 and step before it.
+            return f64::NAN;
+        }
         let pts = self.points();
         let (x_first, _) = pts[0];
         let (x_last, y_last) = pts[pts.len() - 1];
@@ -145,15 +150,16 @@ pub fn fit_parabola(points: &[(f64, f64)], weights: Option<&[f64]>) -> Result<Pa
 /// The empirical P{sigma <= rho} at the histogram's bin edges, from its counts:
 /// (edge, fraction) pairs for edges max/bins, 2 max/bins, ..., max.
 pub fn histogram_curve(spec: &HistogramSpec, counts: &[u64]) -> Vec<(f64, f64)> {
-    let total: u64 = counts.iter().sum();
-    let mut running = 0u64;
+    // Sums in u128: counts near u64::MAX must not overflow (a panic in debug builds).
+    let total: u128 = counts.iter().map(|&c| u128::from(c)).sum();
+    let mut running = 0u128;
     let width = spec.max() / spec.bins() as f64;
     counts
         .iter()
         .take(spec.bins())
         .enumerate()
         .map(|(i, c)| {
-            running += c;
+            running += u128::from(*c);
             ((i + 1) as f64 * width, running as f64 / total.max(1) as f64)
         })
         .collect()
@@ -173,6 +179,17 @@ mod tests {
         assert!((curve.interpolate(3.0) - 0.625).abs() < 1e-15);
         assert_eq!(curve.interpolate(6.0), 1.0);
         assert!((curve.interpolate(0.5) - 0.125).abs() < 1e-15);
+    }
+
+    #[test]
+    fn nan_rho_and_huge_counts_do_not_panic() {
+        // interpolate(NaN) used to index before the first point; the histogram sums overflowed u64.
+        let curve = EmpiricalCurve::new(&[2.0, 5.0, 1.0, 4.0]).unwrap();
+        assert!(curve.interpolate(f64::NAN).is_nan());
+        let spec = HistogramSpec::new(1.0, 2).unwrap();
+        let cdf = histogram_curve(&spec, &[u64::MAX, 1, 0]);
+        assert_eq!(cdf.len(), 2);
+        assert!((cdf[0].1 - 1.0).abs() < 1e-15 && cdf[1].1 == 1.0);
     }
 
     #[test]

@@ -54,10 +54,21 @@ impl PolarGrid {
     /// The grid for a target of radius `target_radius`, aligned with `point`.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a point inside the target or beyond the
-    /// far boundary, or a non-finite point; [`Error::GridTooCoarse`] when the
-    /// configuration cannot resolve the target set.
+    /// [`Error::InvalidParameter`] for a target radius that is not positive and
+    /// finite, a non-finite point, a point inside the target, a far radius that
+    /// is not finite and beyond the point, or more than 2^16 cells in either
+    /// direction; [`Error::GridTooCoarse`] for fewer than 2 radial cells to the
+    /// point, fewer than 8 angular cells, fewer than 2 time steps per interval,
+    /// or a log-radius step above 0.5.
     pub fn new(config: &PolarGridConfig, target_radius: f64, point: &Vector2<f64>) -> Result<Self> {
+        if !(target_radius.is_finite() && target_radius > 0.0) {
+            // ln of a NaN or negative radius is NaN, which gave a grid of zero cells.
+            return Err(Error::InvalidParameter {
+                what: "target radius",
+                value: target_radius,
+                reason: "must be positive and finite",
+            });
+        }
         let r = point.norm();
         if !r.is_finite() {
             return Err(Error::InvalidParameter { what: "|x0|", value: r, reason: "must be finite" });
@@ -110,7 +121,8 @@ impl PolarGrid {
         if radial_cells > 1 << 16 || config.angular_cells > 1 << 16 {
             return Err(Error::InvalidParameter {
                 what: "grid size",
-                value: (radial_cells * config.angular_cells) as f64,
+                // In f64: the product of two counts this large may overflow usize.
+                value: radial_cells as f64 * config.angular_cells as f64,
                 reason: "more than 2^16 cells in one direction",
             });
         }
@@ -159,5 +171,46 @@ impl PolarGrid {
     #[inline]
     pub(crate) fn index(&self, i: usize, j: usize) -> usize {
         (i - 1) * self.angular_cells + j
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector2;
+
+    use super::{PolarGrid, PolarGridConfig};
+    use crate::Error;
+
+    #[test]
+    fn bad_target_radius_is_an_error() {
+        // A NaN or negative radius used to give a grid of zero radial cells, whose
+        // `unknowns` then underflowed.
+        let config = PolarGridConfig::refined(1, 10.0);
+        let point = Vector2::new(1.0, 1.0);
+        for radius in [f64::NAN, -0.1, 0.0, f64::INFINITY] {
+            assert!(
+                matches!(
+                    PolarGrid::new(&config, radius, &point),
+                    Err(Error::InvalidParameter { what: "target radius", .. })
+                ),
+                "radius {radius}"
+            );
+        }
+        let grid = PolarGrid::new(&config, 0.3, &point).unwrap();
+        assert_eq!(grid.unknowns(), (grid.shape().0 - 1) * 32);
+    }
+
+    #[test]
+    fn oversized_grid_is_an_error_not_an_overflow() {
+        let config = PolarGridConfig {
+            radial_cells_to_point: usize::MAX / 2,
+            angular_cells: 1 << 16,
+            far_radius: 1e300,
+            substeps: 2,
+        };
+        assert!(matches!(
+            PolarGrid::new(&config, 0.1, &Vector2::new(1.0, 1.0)),
+            Err(Error::InvalidParameter { what: "grid size", .. })
+        ));
     }
 }

@@ -25,9 +25,11 @@ impl HittingProblem {
     /// A problem from the closed-loop matrices of each interval.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for an empty drift list, a non-positive or
-    /// non-finite `dt` or `target_radius` (a target of zero size), non-finite
-    /// entries, or a diffusion that is not symmetric positive definite.
+    /// [`Error::InvalidParameter`] for a non-finite `t0`, an empty drift list, a
+    /// non-positive or non-finite `dt` or `target_radius` (a target of zero
+    /// size), a non-finite drift entry, or a singular diffusion (det Q <= 0);
+    /// [`Error::Lti`] for a diffusion with a non-finite entry or that is not
+    /// symmetric positive semi-definite.
     pub fn new(
         t0: f64,
         dt: f64,
@@ -80,7 +82,8 @@ impl HittingProblem {
     /// Adds a constant drift c_k on each interval (an open-loop input B v_k).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for a wrong count or non-finite entries.
+    /// [`Error::InvalidParameter`] for a count other than the number of drift
+    /// intervals, or a NaN or infinite entry.
     pub fn with_offsets(self, offset: Vec<Vector2<f64>>) -> Result<Self> {
         if offset.len() != self.drift.len() {
             return Err(Error::InvalidParameter {
@@ -99,7 +102,8 @@ impl HittingProblem {
     /// u = -g_k x held over each interval: A_k = A - B g_k.
     ///
     /// # Errors
-    /// As [`HittingProblem::new`]; also for a non-finite gain.
+    /// As [`HittingProblem::new`]; a non-finite gain (or an overflowing A - B g)
+    /// is a non-finite drift entry ([`Error::InvalidParameter`]).
     pub fn from_feedback(
         a: Matrix2<f64>,
         b: Vector2<f64>,
@@ -121,8 +125,10 @@ impl HittingProblem {
     /// of Eq. 3.8 must be the identity, so that the target set is a disk.
     ///
     /// # Errors
-    /// As [`HittingProblem::new`]; [`Error::InvalidParameter`] for a target
-    /// whose metric is not the Euclidean norm.
+    /// [`Error::InvalidParameter`] when the state weight G is not the identity
+    /// (the target set is then no disk); then as [`HittingProblem::new`] and
+    /// [`HittingProblem::with_offsets`] (a zero-step schedule has no drift
+    /// intervals; a rho0 of 0 is a target of zero size).
     pub fn from_schedule<const M: usize>(
         reg: &Regulator<2, M>,
         schedule: &ControlSchedule<2, M>,

@@ -127,8 +127,9 @@ impl Factor {
 /// matrix I - (tau/2) M, factorized once per interval.
 ///
 /// # Errors
-/// The grid errors of [`PolarGrid::new`], and [`Error::SparseSolve`] if a
-/// factorization fails.
+/// The errors of [`PolarGrid::new`] for `config`, the problem's target radius
+/// and `point` ([`Error::InvalidParameter`], [`Error::GridTooCoarse`]), and
+/// [`Error::SparseSolve`] if assembling or factorizing a time-step matrix fails.
 pub fn solve_hitting_probability(
     problem: &HittingProblem,
     config: &PolarGridConfig,
