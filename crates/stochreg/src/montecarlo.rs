@@ -262,6 +262,100 @@ fn path<const N: usize, const BRIDGE: bool>(law: &Propagator<N>, z: &[f64], para
     (q_min, survival)
 }
 
+/// Samples simulated side by side on the path without the bridge. One
+/// sample's step is a chain of dependent multiply-adds, so a lone path waits
+/// on latency; independent lanes overlap in the pipeline and vectorize. Each
+/// lane performs exactly the scalar arithmetic of [`path`], in the same
+/// order, so results are bit-identical to simulating one sample at a time.
+const LANES: usize = 4;
+
+/// x^T M x for each lane, in the operation order of [`quad`].
+#[inline(always)]
+fn quad_lanes<const N: usize>(m: &[[f64; N]; N], x: &[[f64; LANES]; N]) -> [f64; LANES] {
+    let mut s = [0.0; LANES];
+    for i in 0..N {
+        let mut row = [0.0; LANES];
+        for j in 0..N {
+            for lane in 0..LANES {
+                row[lane] += m[i][j] * x[j][lane];
+            }
+        }
+        for lane in 0..LANES {
+            s[lane] += x[i][lane] * row[lane];
+        }
+    }
+    s
+}
+
+/// [`path`] without the bridge for [`LANES`] samples at once: `z` holds, per
+/// step and state index, the normal of each lane. Returns each lane's grid minimum of x^T G x.
+#[inline(always)]
+fn grid_minimum_lanes<const N: usize>(law: &Propagator<N>, z: &[[f64; LANES]]) -> [f64; LANES] {
+    let mut x = law.x0.map(|v| [v; LANES]);
+    let mut q_min = quad_lanes(&law.weight, &x);
+    let steps = law.f.iter().zip(&law.c).zip(&law.l).zip(z.chunks_exact(N));
+    for (((f, c), l), zk) in steps {
+        let mut next = [[0.0; LANES]; N];
+        for i in 0..N {
+            let mut v = [c[i]; LANES];
+            for j in 0..N {
+                for lane in 0..LANES {
+                    v[lane] += f[i][j] * x[j][lane] + l[i][j] * zk[j][lane];
+                }
+            }
+            next[i] = v;
+        }
+        let q = quad_lanes(&law.weight, &next);
+        for lane in 0..LANES {
+            q_min[lane] = q_min[lane].min(q[lane]);
+        }
+        x = next;
+    }
+    q_min
+}
+
+/// Adds one sample's outcome under every law, `(q_min, survival)` per law, to the tally.
+fn record(tally: &mut Tally, config: &McConfig, params: &RunParams, outcomes: &[(f64, f64)], scratch: &mut Scratch) {
+    for (idx, (&(q_min, survival), law_tally)) in outcomes.iter().zip(tally.loops.iter_mut()).enumerate() {
+        let is_hit = q_min <= params.threshold;
+        scratch.hit[idx] = is_hit;
+        law_tally.hits += u64::from(is_hit);
+        let value = if is_hit { 1.0 } else { 1.0 - survival };
+        scratch.values[idx] = value;
+        law_tally.bridge_sum += value;
+        law_tally.bridge_sumsq += value * value;
+        if config.histogram.is_some() || config.keep_sigmas {
+            let sigma = config.target.sigma(q_min);
+            if let Some(h) = &config.histogram {
+                law_tally.histogram[h.index(sigma)] += 1;
+            }
+            if config.keep_sigmas {
+                law_tally.sigmas.push(sigma);
+            }
+        }
+    }
+    let (hit, values) = (&scratch.hit, &scratch.values);
+    let count = outcomes.len();
+    if count > 1 {
+        for a in 0..count {
+            for b in 0..count {
+                tally.both_hits[a * count + b] += u64::from(hit[a] && hit[b]);
+                tally.bridge_cross[a * count + b] += values[a] * values[b];
+            }
+        }
+    } else {
+        tally.both_hits[0] += u64::from(hit[0]);
+        tally.bridge_cross[0] += values[0] * values[0];
+    }
+    tally.samples += 1;
+}
+
+/// Per-law buffers of [`record`], allocated once per chunk.
+struct Scratch {
+    hit: Vec<bool>,
+    values: Vec<f64>,
+}
+
 /// Simulates samples `range` of every law and returns their tally.
 fn run_chunk<const N: usize>(
     laws: &[Propagator<N>],
@@ -273,11 +367,39 @@ fn run_chunk<const N: usize>(
     let mut tally = Tally::empty(laws.len(), steps, config.histogram);
     let noise_dims = laws.iter().map(|p| p.noise_dims).max().unwrap_or(0);
     let base = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut z = vec![0.0f64; steps * N];
-    let mut values: Vec<f64> = vec![0.0; laws.len()];
-    let mut hit: Vec<bool> = vec![false; laws.len()];
     let normal = FastNormal::new();
-    for sample in range {
+    let mut scratch = Scratch { hit: vec![false; laws.len()], values: vec![0.0; laws.len()] };
+    let mut outcomes = vec![(0.0, 1.0); laws.len()];
+    let mut sample = range.start;
+    if !params.bridge {
+        // Whole groups of LANES samples; each sample still draws from its own stream.
+        let mut z = vec![[0.0f64; LANES]; steps * N];
+        let mut minima = vec![[0.0f64; LANES]; laws.len()];
+        while sample + LANES as u64 <= range.end {
+            for lane in 0..LANES {
+                let mut rng = base.clone();
+                rng.set_stream(sample + lane as u64);
+                for zk in z.chunks_exact_mut(N) {
+                    for zi in zk.iter_mut().take(noise_dims) {
+                        zi[lane] = normal.sample(&mut rng);
+                    }
+                }
+            }
+            for (law, q_min) in laws.iter().zip(minima.iter_mut()) {
+                *q_min = grid_minimum_lanes(law, &z);
+            }
+            // In sample order, as the one-at-a-time loop below adds them.
+            for lane in 0..LANES {
+                for (outcome, q_min) in outcomes.iter_mut().zip(&minima) {
+                    *outcome = (q_min[lane], 1.0);
+                }
+                record(&mut tally, config, params, &outcomes, &mut scratch);
+            }
+            sample += LANES as u64;
+        }
+    }
+    let mut z = vec![0.0f64; steps * N];
+    for sample in sample..range.end {
         let mut rng = base.clone();
         rng.set_stream(sample);
         for zk in z.chunks_exact_mut(N) {
@@ -285,39 +407,10 @@ fn run_chunk<const N: usize>(
                 *zi = normal.sample(&mut rng);
             }
         }
-        for (idx, (law, law_tally)) in laws.iter().zip(tally.loops.iter_mut()).enumerate() {
-            let (q_min, survival) =
-                if params.bridge { path::<N, true>(law, &z, params) } else { path::<N, false>(law, &z, params) };
-            let is_hit = q_min <= params.threshold;
-            hit[idx] = is_hit;
-            law_tally.hits += u64::from(is_hit);
-            let value = if is_hit { 1.0 } else { 1.0 - survival };
-            values[idx] = value;
-            law_tally.bridge_sum += value;
-            law_tally.bridge_sumsq += value * value;
-            if config.histogram.is_some() || config.keep_sigmas {
-                let sigma = config.target.sigma(q_min);
-                if let Some(h) = &config.histogram {
-                    law_tally.histogram[h.index(sigma)] += 1;
-                }
-                if config.keep_sigmas {
-                    law_tally.sigmas.push(sigma);
-                }
-            }
+        for (law, outcome) in laws.iter().zip(outcomes.iter_mut()) {
+            *outcome = if params.bridge { path::<N, true>(law, &z, params) } else { path::<N, false>(law, &z, params) };
         }
-        let count = laws.len();
-        if count > 1 {
-            for a in 0..count {
-                for b in 0..count {
-                    tally.both_hits[a * count + b] += u64::from(hit[a] && hit[b]);
-                    tally.bridge_cross[a * count + b] += values[a] * values[b];
-                }
-            }
-        } else {
-            tally.both_hits[0] += u64::from(hit[0]);
-            tally.bridge_cross[0] += values[0] * values[0];
-        }
-        tally.samples += 1;
+        record(&mut tally, config, params, &outcomes, &mut scratch);
     }
     tally
 }
@@ -372,4 +465,35 @@ pub fn simulate<const N: usize>(laws: &[Propagator<N>], config: &McConfig) -> Re
         start = end;
     }
     Ok(total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{GainReading, Scheme, chapter3};
+
+    #[test]
+    fn lanes_reproduce_the_scalar_path_bit_for_bit() {
+        let reg = chapter3::regulator(0.1).unwrap();
+        let law = chapter3::propagator(&reg, 60.0, Scheme::Rk4NoiseHeld(GainReading::Held)).unwrap();
+        let params = RunParams { threshold: 1.0, root_threshold: 1.0, bridge: false };
+        let normal = FastNormal::new();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let steps = law.steps();
+        let mut lanes = vec![[0.0; LANES]; steps * 2];
+        let mut single = vec![vec![0.0; steps * 2]; LANES];
+        for (k, zk) in lanes.iter_mut().enumerate() {
+            for (lane, z) in zk.iter_mut().enumerate() {
+                // Large normals too, so paths leave and re-enter the target set.
+                *z = 3.0 * normal.sample(&mut rng);
+                single[lane][k] = *z;
+            }
+        }
+        let minima = grid_minimum_lanes(&law, &lanes);
+        for (lane, z) in single.iter().enumerate() {
+            let (q_min, survival) = path::<2, false>(&law, z, &params);
+            assert_eq!(minima[lane].to_bits(), q_min.to_bits(), "lane {lane}");
+            assert_eq!(survival, 1.0);
+        }
+    }
 }
