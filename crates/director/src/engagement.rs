@@ -103,9 +103,13 @@ impl<P: Plant> Engagement<P> {
     /// and neuromuscular settings.
     ///
     /// # Errors
-    /// Non-positive step, duration or speed; a duration, hold, probe time or
-    /// delay that is not a whole number of steps or spans more than 10^6 of
-    /// them; a bad target.
+    /// [`Error::NonFinite`] or [`Error::InvalidParameter`] for a step, duration,
+    /// attacker speed or tolerance that is not positive and finite, a negative
+    /// hold or probe time, or a duration, probe time or delay of more than
+    /// 10^6 steps; [`Error::NotMultipleOfStep`] for a duration, probe time,
+    /// reaction delay or observation delay that is not a whole number of steps;
+    /// the errors of [`Target::validate`] for the target; [`Error::Lti`] if a
+    /// stage's discretization over the step fails.
     pub fn new(
         settings: EngagementSettings,
         plant: P,
@@ -148,7 +152,9 @@ impl<P: Plant> Engagement<P> {
     /// (seed, sample) gives the same result bit for bit.
     ///
     /// # Errors
-    /// [`Error::Diverged`] if a state becomes non-finite.
+    /// [`Error::Diverged`] with the time and quantity when the line of sight or
+    /// the attacker's angle becomes non-finite. (The stages were checked by
+    /// [`Engagement::new`]; their constructors cannot fail here.)
     pub fn run<S: Selector + Clone>(&self, pilot: &S, seed: u64, sample: u64, record: bool) -> Result<Outcome> {
         let s = &self.settings;
         let dt = s.dt;
@@ -248,7 +254,9 @@ impl<P: Plant> Engagement<P> {
     /// for any number of threads.
     ///
     /// # Errors
-    /// Zero samples, and the first failing sample's error.
+    /// [`Error::InvalidCount`] for zero samples; otherwise the error of the
+    /// first failing sample (in sample order) as [`Engagement::run`]:
+    /// [`Error::Diverged`].
     pub fn monte_carlo<S: Selector + Clone + Send + Sync>(
         &self,
         pilot: &S,

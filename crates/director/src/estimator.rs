@@ -146,9 +146,12 @@ impl EstimatorConfig {
     /// Validates `settings`.
     ///
     /// # Errors
-    /// Non-finite values, negative delays, standard deviations or densities,
-    /// a prior standard deviation whose square overflows, a non-positive
-    /// horizon step or time constant, a horizon of more than 10^6 steps.
+    /// [`crate::Error::NonFinite`] for a NaN or infinite value;
+    /// [`crate::Error::InvalidParameter`] for a negative delay, floor, standard
+    /// deviation or jerk density, a prior standard deviation whose square
+    /// overflows, a horizon step or Singer time constant that is not positive,
+    /// or a horizon of more than 10^6 steps; [`crate::Error::NotMultipleOfStep`]
+    /// for a horizon that is not a whole number of horizon steps.
     pub fn new(settings: EstimatorSettings) -> Result<Self> {
         settings.model.validate()?;
         let noise = settings.observation_noise_db.map(NoiseRatio::from_db).transpose()?;
@@ -263,8 +266,12 @@ impl Estimator {
     /// An estimator stepping every `dt` seconds.
     ///
     /// # Errors
-    /// A non-positive `dt`, an observation delay that is not a whole number of
-    /// steps or spans more than 10^6 of them, and discretization failures.
+    /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidParameter`] for a
+    /// `dt` that is not finite or not positive; [`crate::Error::NotMultipleOfStep`]
+    /// for an observation delay that is not a whole number of steps,
+    /// [`crate::Error::InvalidParameter`] for one of more than 10^6 steps;
+    /// [`crate::Error::Lti`] when the target model's discretization over `dt` or
+    /// the horizon step fails (an overflowing exponential).
     pub fn new(config: EstimatorConfig, dt: f64) -> Result<Self> {
         positive("dt", dt)?;
         let s = config.settings;
@@ -338,7 +345,9 @@ impl Estimator {
     /// `full` unset only the origin is computed.
     ///
     /// # Errors
-    /// A `lead` that is negative or not a whole number of steps.
+    /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidParameter`] for a
+    /// `lead` that is not finite, negative or more than 10^6 steps;
+    /// [`crate::Error::NotMultipleOfStep`] for one that is not a whole number of steps.
     pub fn predict(&self, now: f64, lead: f64, full: bool) -> Result<Option<Prediction>> {
         let lead_steps = whole_steps("prediction lead", lead, self.dt)?;
         let Some((x, p)) = self.state else { return Ok(None) };

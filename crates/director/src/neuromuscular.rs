@@ -38,7 +38,8 @@ impl InputLimits {
     /// Limits `min <= u <= max`.
     ///
     /// # Errors
-    /// Non-finite bounds, or `min >= max`.
+    /// [`Error::NonFinite`] for a NaN or infinite bound; [`Error::InvalidParameter`]
+    /// for `min >= max`.
     pub fn new(min: f64, max: f64) -> Result<Self> {
         finite("input minimum", min)?;
         finite("input maximum", max)?;
@@ -55,7 +56,8 @@ impl InputLimits {
     /// Symmetric limits |u| <= `bound`.
     ///
     /// # Errors
-    /// A bound that is not positive and finite.
+    /// [`Error::NonFinite`] for a NaN or infinite bound; [`Error::InvalidParameter`]
+    /// for a bound that is not positive.
     pub fn symmetric(bound: f64) -> Result<Self> {
         positive("input bound", bound)?;
         Ok(Self { min: -bound, max: bound })
@@ -139,8 +141,10 @@ impl NeuromuscularConfig {
     /// Validates `settings`.
     ///
     /// # Errors
-    /// A negative or non-finite delay, lag or floor, a non-finite noise ratio,
-    /// a filter with non-positive frequency or negative damping.
+    /// [`Error::NonFinite`] for a NaN or infinite delay, lag, floor, noise ratio
+    /// or filter parameter; [`Error::InvalidParameter`] for a negative delay,
+    /// lag or floor, a filter frequency that is not positive, or a negative
+    /// filter damping.
     pub fn new(settings: NeuromuscularSettings) -> Result<Self> {
         non_negative("reaction_delay", settings.reaction_delay)?;
         non_negative("neuromotor_lag", settings.neuromotor_lag)?;
@@ -185,8 +189,11 @@ impl Neuromuscular {
     /// plant with `limits`.
     ///
     /// # Errors
-    /// A non-positive `dt`, a reaction delay that is not a whole number of steps
-    /// or spans more than 10^6 of them.
+    /// [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `dt` that is not
+    /// finite or not positive; [`Error::NotMultipleOfStep`] for a reaction delay
+    /// that is not a whole number of steps, [`Error::InvalidParameter`] for one
+    /// of more than 10^6 steps; [`Error::Lti`] if the filter's discretization
+    /// over `dt` overflows.
     pub fn new(config: NeuromuscularConfig, limits: InputLimits, dt: f64) -> Result<Self> {
         positive("dt", dt)?;
         let s = config.settings;

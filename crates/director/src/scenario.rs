@@ -85,7 +85,7 @@ impl ScenarioEngagement {
     /// As [`Engagement::run`].
     ///
     /// # Errors
-    /// As [`Engagement::run`].
+    /// As [`Engagement::run`]: [`Error::Diverged`] when a state becomes non-finite.
     pub fn run(&self, pilot: &Pilot, seed: u64, sample: u64, record: bool) -> Result<Outcome> {
         match self {
             ScenarioEngagement::Pitch(e) => e.run(pilot, seed, sample, record),
@@ -96,7 +96,8 @@ impl ScenarioEngagement {
     /// As [`Engagement::monte_carlo`].
     ///
     /// # Errors
-    /// As [`Engagement::monte_carlo`].
+    /// As [`Engagement::monte_carlo`]: [`Error::InvalidCount`] for zero samples,
+    /// [`Error::Diverged`] from the first failing sample.
     pub fn monte_carlo(&self, pilot: &Pilot, samples: usize, seed: u64) -> Result<MonteCarlo> {
         match self {
             ScenarioEngagement::Pitch(e) => e.monte_carlo(pilot, samples, seed),
@@ -263,10 +264,17 @@ impl Scenario {
     /// Parses and validates a scenario from TOML `text`.
     ///
     /// # Errors
-    /// [`Error::ScenarioSyntax`] for malformed TOML or unknown or mistyped
-    /// fields; [`Error::UnknownKind`] for an unknown plant, pilot, target,
-    /// manoeuvre or model; [`Error::MissingField`] for a field the chosen kind
-    /// needs; [`Error::InSection`] for a bad value.
+    /// [`Error::ScenarioSyntax`] (line and field) for malformed TOML or unknown
+    /// or mistyped fields; [`Error::InvalidCount`] for a sample count outside
+    /// 1..=10^7; and [`Error::InSection`] naming the table (`plant`, `target`,
+    /// `pilot`, `estimator`, `neuromuscular` or `engagement`) around the error
+    /// found there: [`Error::UnknownKind`] for an unknown plant, pilot, target,
+    /// manoeuvre or model ([`Error::F8`] with [`f8::Error::UnknownReading`] for
+    /// an unknown F-8 reading), [`Error::MissingField`] for a field the
+    /// chosen kind needs, [`Error::FieldNotApplicable`] for one it does not
+    /// use, or the validation error of a bad value ([`Error::NonFinite`],
+    /// [`Error::InvalidParameter`], [`Error::NotMultipleOfStep`], or a wrapped
+    /// lower-crate error).
     pub fn parse(text: &str) -> Result<Self> {
         let raw: RawScenario = toml::from_str(text).map_err(|e| {
             let line = e.span().map_or(0, |s| line_of(text, s.start));

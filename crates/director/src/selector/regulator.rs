@@ -65,9 +65,13 @@ impl RegulatorPilot {
     /// A regulator pilot who knows his aircraft is `model`.
     ///
     /// # Errors
-    /// A non-positive K, horizon or step, a step that does not divide the
-    /// horizon (or spans more than 10^6 steps), a K so small that the gain
-    /// overflows, and Riccati failures from `stochreg`.
+    /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidParameter`] for a K,
+    /// horizon or step that is not positive and finite, a horizon of more than
+    /// 10^6 steps, or a K so small that the gain overflows;
+    /// [`crate::Error::NotMultipleOfStep`] for a step that does not divide the
+    /// horizon; [`crate::Error::Stochreg`] for the regulator's own checks
+    /// ([`stochreg::Error::Lti`] for its grid) and Riccati failures
+    /// ([`stochreg::Error::RiccatiEscape`]).
     pub fn new(settings: RegulatorSettings, model: PitchModel) -> Result<Self> {
         positive("weight_k", settings.weight_k)?;
         positive("regulator horizon", settings.horizon)?;
