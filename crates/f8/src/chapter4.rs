@@ -155,8 +155,13 @@ impl TargetMotion {
 /// [`PulseFreedom::FixedInterceptTime`]).
 ///
 /// # Errors
-/// [`Error::Unreachable`] with the best residual when the solver cannot meet
-/// the target from the start; [`Error::Mintime`] for other optimizer failures.
+/// [`Error::InvalidTime`] for a moving target's non-finite time;
+/// [`Error::Mintime`] for a `max_step` that is not positive and finite
+/// ([`mintime::Error::InvalidParameter`]); [`Error::Unreachable`] with the best
+/// residual when the solver cannot meet the target from the start
+/// ([`mintime::Error::Infeasible`]); [`Error::Mintime`] for the optimizer's
+/// other failures (validation of a bad `final_time`, propagation,
+/// [`mintime::Error::TargetNotFinite`]).
 pub fn pulse_intercept(
     model: &F8Model,
     target: PhasePoint,
@@ -229,9 +234,11 @@ fn alternating_from_zero(bound: f64, switches: usize) -> Vec<f64> {
 /// local method, so this is a multi-start local minimum, not a certificate.
 ///
 /// # Errors
-/// [`Error::InvalidCount`] for fewer than 4 switches or no roll starts,
-/// [`Error::InvalidTime`] for a roll start outside [0, 1]; the errors of
-/// `mintime` (only when every start fails).
+/// [`Error::InvalidCount`] for fewer than 4 or more than 40 switches or no
+/// roll starts; [`Error::InvalidTime`] for a roll start outside [0, 1] (NaN
+/// included); [`Error::Mintime`] for a bad `max_step`; and, only when every
+/// start fails, the last start's error: [`Error::Unreachable`] when it could
+/// not be made feasible, [`Error::Mintime`] for validation or propagation errors.
 pub fn minimum_time(
     model: &F8Model,
     target: PhasePoint,

@@ -123,7 +123,8 @@ impl StochasticConfig {
     /// The simulation grid.
     ///
     /// # Errors
-    /// None in practice: the grid was checked at construction.
+    /// Never: [`StochasticConfig::new`] built this grid once already, so the
+    /// step is known to divide the horizon.
     pub fn grid(&self) -> Result<lti::TimeGrid> {
         Ok(lti::TimeGrid::new(0.0, self.horizon, self.dt)?)
     }
@@ -174,7 +175,12 @@ pub fn initial_state(model: &F8Model, target: PhasePoint, motion: TargetMotion) 
 /// control weight U = 1 (rad/s)^-2.
 ///
 /// # Errors
-/// The validation errors of `stochreg::Regulator::new`.
+/// [`Error::Stochreg`] from `stochreg::Regulator::new`; with a validated
+/// configuration only [`stochreg::Error::NotPositiveDefinite`] when a weight
+/// 1/radius^2 vanishes (a huge radius, or radii more than about 1e7 apart),
+/// and [`stochreg::Error::Lti`] when a weight 1/radius^2 overflows (a tiny
+/// radius) or an entry of A or of the start state overflows (a target near
+/// f64::MAX).
 pub fn regulator(model: &F8Model, config: &StochasticConfig) -> Result<Regulator<STATES, 1>> {
     let (a, b) = xplane_plant(model, config.target, config.motion);
     let a_tilde_inv = DMatrix::from_row_slice(
@@ -202,7 +208,8 @@ pub fn regulator(model: &F8Model, config: &StochasticConfig) -> Result<Regulator
 /// switch between grid points is not rounded to one).
 ///
 /// # Errors
-/// The errors of `stochreg::ControlSchedule::open_loop`.
+/// [`Error::Stochreg`] ([`stochreg::Error::Lti`]) when a step's averaged
+/// command is not finite (a schedule whose commands or segment ends overflow).
 pub fn open_loop(schedule: &Schedule, grid: &lti::TimeGrid) -> Result<ControlSchedule<STATES, 1>> {
     let mut inputs = Vec::with_capacity(grid.steps() + 1);
     for k in 0..=grid.steps() {
