@@ -45,6 +45,9 @@ pub enum FinalTimeReading {
     GridMinimum,
 }
 
+/// Most grid final times a [`ThesisConfig`] may scan.
+const MAX_GRID_TIMES: f64 = 1e7;
+
 /// Settings of the thesis's iteration, validated at construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThesisConfig {
@@ -62,7 +65,8 @@ impl ThesisConfig {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for non-positive or non-finite times, a zero
-    /// limit, or a negative or non-finite [`FinalTimeReading::FirstBelow`] threshold.
+    /// limit, more than 1e7 grid final times (`horizon / grid_step`), or a
+    /// negative or non-finite [`FinalTimeReading::FirstBelow`] threshold.
     pub fn new(
         grid_step: f64,
         horizon: f64,
@@ -77,6 +81,16 @@ impl ThesisConfig {
         }
         if max_iterations == 0 {
             return Err(Error::InvalidParameter { what: "max_iterations", value: 0.0, reason: "must be at least 1" });
+        }
+        // The scan stores one step per grid final time: bound it (a 1e300 horizon on a
+        // 1e-300 grid overflowed the allocation).
+        let grid_times = horizon / grid_step;
+        if !(grid_times <= MAX_GRID_TIMES) {
+            return Err(Error::InvalidParameter {
+                what: "horizon / grid_step",
+                value: grid_times,
+                reason: "must be at most 1e7 grid final times",
+            });
         }
         if let FinalTimeReading::FirstBelow(p) = final_time
             && !(p.is_finite() && p >= 0.0)

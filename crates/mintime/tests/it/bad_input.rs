@@ -110,3 +110,11 @@ fn states_near_the_f64_limit_give_no_infinite_miss() {
         other => panic!("expected NoIntercept, got {other:?}"),
     }
 }
+
+#[test]
+fn thesis_grid_too_fine_for_memory_is_an_error() {
+    // Found in the # Panics audit: 1e300 / 1e-300 grid times overflowed Vec::with_capacity.
+    let r = ThesisConfig::new(1e-300, 1e300, 5, DerivativeReading::Corrected, FinalTimeReading::GridMinimum);
+    assert!(matches!(r, Err(Error::InvalidParameter { what: "horizon / grid_step", .. })), "{r:?}");
+    assert!(ThesisConfig::new(1e-6, 10.0, 5, DerivativeReading::Corrected, FinalTimeReading::GridMinimum).is_ok());
+}
