@@ -37,6 +37,9 @@ pub struct RegionConfig {
     max_step: f64,
 }
 
+/// Most RK4 steps (over all schedules) one [`ReachableRegion::compute`] may take.
+const MAX_TOTAL_STEPS: f64 = 1e9;
+
 impl RegionConfig {
     /// The region for a first pulse of `first` rad/s (the chapter's +0.05 or
     /// -0.05) lasting `pulse` s, over `horizon` s, with `switch_points` switch
@@ -47,7 +50,8 @@ impl RegionConfig {
     /// # Errors
     /// [`Error::NonFiniteInput`] for a non-finite `first`; [`Error::InvalidTime`]
     /// for a horizon that is not positive and finite, a pulse that is not in
-    /// (0, horizon], or a step that is not in (0, horizon];
+    /// (0, horizon], or a step that is not in (0, horizon] or so small that the
+    /// family would need more than 1e9 RK4 steps in all;
     /// [`Error::InvalidCount`] for fewer than 2 switch points, no widths, or
     /// more than 10,000 of either.
     pub fn new(
@@ -79,6 +83,15 @@ impl RegionConfig {
         }
         if !(1..=10_000).contains(&width_points) {
             return Err(Error::InvalidCount { what: "width points", value: width_points, requirement: "in 1..=10000" });
+        }
+        // Every schedule of the family is flown over the whole horizon: bound the total work.
+        let total_steps = (horizon / max_step).ceil() * switch_points as f64 * width_points as f64;
+        if total_steps > MAX_TOTAL_STEPS {
+            return Err(Error::InvalidTime {
+                what: "maximum step",
+                value: max_step,
+                requirement: "large enough that the family needs at most 1e9 RK4 steps",
+            });
         }
         Ok(Self { first, pulse, horizon, switch_points, width_points, max_step })
     }
@@ -325,5 +338,10 @@ mod tests {
         assert!(matches!(RegionConfig::new(0.05, 6.0, 5.0, 10, 1, 0.01), Err(Error::InvalidTime { .. })));
         assert!(matches!(RegionConfig::new(0.05, 0.5, 5.0, 1, 1, 0.01), Err(Error::InvalidCount { .. })));
         assert!(matches!(RegionConfig::new(0.05, 0.5, 5.0, 10, 0, 0.01), Err(Error::InvalidCount { .. })));
+        // 10,000 x 10,000 schedules over 1e3 steps each: 1e11 RK4 steps, refused up front.
+        assert!(matches!(
+            RegionConfig::new(0.05, 0.5, 5.0, 10_000, 10_000, 0.005),
+            Err(Error::InvalidTime { what: "maximum step", .. })
+        ));
     }
 }

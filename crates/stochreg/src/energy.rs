@@ -100,7 +100,7 @@ fn energy_on_grid<const N: usize, const M: usize>(
 /// # Errors
 /// [`Error::WeightNotPositive`] for a K that is not positive and finite;
 /// [`Error::InvalidParameter`] for a converged-method tolerance that is not
-/// positive and finite; the errors of [`solve_riccati`]
+/// positive and finite or more than [`crate::MAX_DOUBLINGS`] doublings; the errors of [`solve_riccati`]
 /// ([`Error::RiccatiEscape`], [`Error::NotConverged`]) and of
 /// [`Propagator::new`]; [`Error::Lti`] when a refined grid would exceed 1e12
 /// steps; and [`Error::NotConverged`] when the converged method runs out of doublings.
@@ -132,6 +132,7 @@ pub fn energy<const N: usize, const M: usize>(
                     reason: "must be > 0",
                 });
             }
+            crate::riccati::check_doublings(max_doublings)?;
             let mut previous = energy_on_grid(reg, k, RiccatiMethod::CONVERGED, SMOOTH)?;
             let mut change = f64::INFINITY;
             for d in 1..=max_doublings {

@@ -50,6 +50,6 @@ pub use montecarlo::{CHUNK_SAMPLES, HistogramSpec, LoopTally, MAX_KEPT_SIGMAS, M
 pub use normal::FastNormal;
 pub use problem::{Metric, Noise, Regulator, RegulatorSpec, Target};
 pub use propagator::{GainReading, Propagator, Scheme};
-pub use riccati::{ControlSchedule, RiccatiMethod, RiccatiSolution, solve_riccati};
+pub use riccati::{ControlSchedule, MAX_DOUBLINGS, RiccatiMethod, RiccatiSolution, solve_riccati};
 pub use search::*;
 pub use statistics::{EmpiricalCurve, Parabola, fit_parabola, histogram_curve};

@@ -22,6 +22,23 @@ pub enum RiccatiMethod {
     },
 }
 
+/// Most doublings a converged method may ask for: each one doubles the work
+/// (and, for the energy, the grid's memory), so 2^20 substeps per step is the
+/// ceiling of a call that still finishes.
+pub const MAX_DOUBLINGS: usize = 20;
+
+/// [`Error::InvalidParameter`] for more than [`MAX_DOUBLINGS`] doublings.
+pub(crate) fn check_doublings(max_doublings: usize) -> Result<()> {
+    if max_doublings > MAX_DOUBLINGS {
+        return Err(Error::InvalidParameter {
+            what: "max_doublings",
+            value: max_doublings as f64,
+            reason: "must be at most 20: each doubling doubles the work",
+        });
+    }
+    Ok(())
+}
+
 impl RiccatiMethod {
     /// The converged method with tolerance 1e-10 (RK4's error is then about
     /// 1e-10 / 15, above the round-off floor of thousands of substeps) and up to 14 doublings.
@@ -114,7 +131,7 @@ fn integrate<const N: usize, const M: usize>(
 /// if R leaves every bound before t0 (with the thesis's step this happens for K
 /// so small that RK4 at 0.1 s is unstable); [`Error::NotConverged`] if the
 /// converged method exhausts its doublings; [`Error::InvalidParameter`] for a
-/// tolerance that is not positive.
+/// tolerance that is not positive or more than [`MAX_DOUBLINGS`] doublings.
 ///
 /// # Example
 /// ```
@@ -141,6 +158,7 @@ pub fn solve_riccati<const N: usize, const M: usize>(
                     reason: "must be > 0",
                 });
             }
+            check_doublings(max_doublings)?;
             let mut substeps = 1usize;
             let mut previous: Option<Vec<SMatrix<f64, N, N>>> = None;
             let mut change = f64::INFINITY;
@@ -271,6 +289,19 @@ mod tests {
         for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(solve_riccati(&reg, k, RiccatiMethod::Thesis), Err(Error::WeightNotPositive { .. })));
         }
+    }
+
+    #[test]
+    fn too_many_doublings_are_refused_before_any_work() {
+        // 2^70 substeps would never finish: refused by value, for both converged methods.
+        let reg = crate::chapter3::regulator(0.1).unwrap();
+        let method = RiccatiMethod::Converged { tolerance: 1e-10, max_doublings: 70 };
+        let r = solve_riccati(&reg, 1.0, method);
+        assert!(matches!(r, Err(Error::InvalidParameter { what: "max_doublings", value: 70.0, .. })), "{r:?}");
+        let e = crate::energy(&reg, 1.0, crate::EnergyMethod::Converged { tolerance: 1e-8, max_doublings: 21 });
+        assert!(matches!(e, Err(Error::InvalidParameter { what: "max_doublings", .. })), "{e:?}");
+        let at_limit = RiccatiMethod::Converged { tolerance: 1e-10, max_doublings: MAX_DOUBLINGS };
+        assert!(solve_riccati(&reg, 1.0, at_limit).is_ok());
     }
 
     #[test]

@@ -85,7 +85,7 @@ impl ThesisConfig {
         // The scan stores one step per grid final time: bound it (a 1e300 horizon on a
         // 1e-300 grid overflowed the allocation).
         let grid_times = horizon / grid_step;
-        if !(grid_times <= MAX_GRID_TIMES) {
+        if !grid_times.is_finite() || grid_times > MAX_GRID_TIMES {
             return Err(Error::InvalidParameter {
                 what: "horizon / grid_step",
                 value: grid_times,
