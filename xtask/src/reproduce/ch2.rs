@@ -470,7 +470,7 @@ fn well_posed(s: &mut Section) -> Result<()> {
         "earliest intercept: |x(tf) - y(tf)|",
         "rad, rad/s (Euclidean)",
         hit.miss,
-        "round-off level",
+        "the scan stops once the target is within 1e-9 (1 + |y|) of the reachable set and the boundary point with its rate meets it as closely",
     );
     s.ours(
         "ch2.wellposed.uncertified",
