@@ -172,11 +172,22 @@ pub(crate) fn run(root: &Path, options: &BenchOptions) -> Result<()> {
         k += 1;
         plant.earliest_intercept(0.0, x0, &target, &intercept_config).map(|s| s.final_time).ok()
     });
+    // Final-time accuracy against a second method: Newton on the two intercept
+    // equations x(tf; t1) = y(tf), started at the certified answer and run to 1e-15 s.
+    let newton_config = mintime::InterceptConfig::with_limits(30.0, 1e-6, 1e-15, 100, 8)?;
+    let mut intercept_error = 0.0f64;
+    for x0 in &starts {
+        let hit = plant.earliest_intercept(0.0, x0, &target, &intercept_config)?;
+        let newton =
+            plant.refine_intercept(0.0, x0, &target, hit.first, hit.switch_time, hit.final_time, &newton_config)?;
+        intercept_error = intercept_error.max((hit.final_time - newton.final_time).abs());
+    }
     figures.insert("mintime_intercept_ns".into(), json!(intercept_s * 1e9));
+    figures.insert("mintime_intercept_final_time_error_s".into(), json!(intercept_error));
     rows.push((
-        "Certified earliest intercept (pitch model, RK4 target)".into(),
+        "Certified earliest intercept (pitch model, RK4 target, 64 seeded starts)".into(),
         format!("{:.0} ns per solve", intercept_s * 1e9),
-        String::new(),
+        format!("largest final-time difference from Newton on the intercept equations {intercept_error:.1e} s"),
     ));
 
     // Riccati schedule of Chapter III (30 steps of 0.1 s).
