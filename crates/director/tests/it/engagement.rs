@@ -38,11 +38,15 @@ fn one_engagement_is_reproducible_bit_for_bit() {
 #[test]
 fn monte_carlo_is_independent_of_thread_count() {
     let e = random_engagement();
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    let three = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
-    let a = one.install(|| e.monte_carlo(&pilot(), 24, 5).unwrap());
-    let b = three.install(|| e.monte_carlo(&pilot(), 24, 5).unwrap());
-    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| e.monte_carlo(&pilot(), 24, 5).unwrap())
+    };
+    let a = run(1);
+    // Eight workers on a two-core machine still split the samples eight ways.
+    for threads in [2, 8] {
+        assert_eq!(format!("{a:?}"), format!("{:?}", run(threads)), "{threads} threads");
+    }
     assert_eq!(a.samples, 24);
     assert!(a.interval.0 <= a.probability && a.probability <= a.interval.1);
 }

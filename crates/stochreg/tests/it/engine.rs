@@ -106,9 +106,10 @@ fn bit_identical_for_any_thread_count() {
             .unwrap()
             .install(|| simulate(&laws, &config).unwrap())
     };
+    // Eight workers on a two-core machine still split the samples eight ways.
     let one = run(1);
     assert_eq!(one, run(2));
-    assert_eq!(one, run(3));
+    assert_eq!(one, run(8));
     // Common random numbers: the same law twice gives the same hits, and a law
     // run alone sees the same samples as in the group.
     let alone = simulate(&laws[4..5], &config).unwrap();
