@@ -10,7 +10,12 @@
 //!   so that `cargo xtask reliability` renders `docs/reliability.md` from what
 //!   the suite ran.
 //!
-//! ```
+//! A property is written as a closure over one generated case that returns
+//! the case's [`Outcome`]; [`Tally::run`] runs it from the fixed seed and then
+//! writes the tally (only when `RELIABILITY_DIR` is set, to an absolute path:
+//! cargo runs each test binary in its package's directory):
+//!
+//! ```no_run
 //! use proptest::prelude::*;
 //! use testkit::{Outcome, Tally, strategies::nasty, try_case};
 //!
@@ -18,7 +23,7 @@
 //!     if x >= 0.0 { Ok(x.sqrt()) } else { Err(format!("{x} is negative or NaN")) }
 //! }
 //!
-//! Tally::new("doc", "sqrt")
+//! Tally::new(env!("CARGO_PKG_NAME"), "sqrt")
 //!     .entry_points("`checked_sqrt`")
 //!     .input_classes("all nasty values")
 //!     .run(testkit::config(100), nasty(), |x| {
@@ -26,6 +31,19 @@
 //!         prop_assert!(!root.is_nan());
 //!         Ok(Outcome::Ok)
 //!     });
+//! ```
+//!
+//! The counters can also be read directly, without writing anything:
+//!
+//! ```
+//! use testkit::{Outcome, Tally};
+//!
+//! let tally = Tally::new("doc", "example");
+//! tally.record(&Outcome::Ok);
+//! tally.record(&Outcome::of(&Err::<(), _>(std::fmt::Error)));
+//! let record = tally.record_so_far();
+//! assert_eq!(record.cases, 2);
+//! assert_eq!(record.returns["Error"], 1);
 //! ```
 
 #![deny(missing_docs)]

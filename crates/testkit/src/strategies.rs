@@ -43,6 +43,17 @@ pub fn ordinary_or_nasty(lo: f64, hi: f64, weight: u32) -> impl Strategy<Value =
     prop_oneof![weight => lo..hi, 1 => nasty()]
 }
 
+/// "Usually ordinary": [`ordinary_or_nasty`] 7 times in 8, for constructors of about ten fields.
+pub fn usually(lo: f64, hi: f64) -> impl Strategy<Value = f64> + Clone {
+    ordinary_or_nasty(lo, hi, 7)
+}
+
+/// "Ordinary 15 in 16": [`ordinary_or_nasty`] for the inputs a user passes to a solver of about twenty
+/// fields, so that most cases reach it.
+pub fn often(lo: f64, hi: f64) -> impl Strategy<Value = f64> + Clone {
+    ordinary_or_nasty(lo, hi, 15)
+}
+
 /// `None` (keep the good value) `keep` times in `keep + 1`, else
 /// `Some` of [`nasty`]: for replacing fields of a valid input one at a time.
 pub fn sometimes_nasty(keep: u32) -> impl Strategy<Value = Option<f64>> + Clone {

@@ -14,7 +14,7 @@ use director::{
     check_observation,
 };
 use proptest::prelude::*;
-use testkit::strategies::{nasty as nasty_value, ordinary_or_nasty, sometimes_nasty};
+use testkit::strategies::{nasty as nasty_value, often, sometimes_nasty, usually};
 use testkit::{Outcome, Tally, config, try_case};
 
 fn tally(property: &str) -> Tally {
@@ -114,11 +114,6 @@ fn scenario_run() {
             prop_assert!(!text.contains("NaN") && !text.contains("inf"), "{}", text);
             Ok(Outcome::Ok)
         });
-}
-
-/// Uniform in [`lo`, `hi`) 7 times in 8, else nasty: for constructors of about ten fields.
-fn usually(lo: f64, hi: f64) -> impl Strategy<Value = f64> + Clone {
-    ordinary_or_nasty(lo, hi, 7)
 }
 
 /// A duration that is a whole number (0..`max`) of steps 7 times in 8, else nasty.
@@ -252,11 +247,6 @@ fn neuromuscular() {
                 Ok(Outcome::Ok)
             },
         );
-}
-
-/// Uniform in [`lo`, `hi`) 15 times in 16, else nasty: the selectors take about twenty fields.
-fn often(lo: f64, hi: f64) -> impl Strategy<Value = f64> + Clone {
-    ordinary_or_nasty(lo, hi, 15)
 }
 
 #[test]

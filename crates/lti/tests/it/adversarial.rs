@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use lti::{PitchModel, StateSpace, TimeGrid, discretize_noise, transition_matrix};
 use nalgebra::{Matrix2, Vector1, Vector2};
 use proptest::prelude::*;
-use testkit::strategies::nasty_with_max as nasty;
+use testkit::strategies::{nasty_with_max as nasty, often};
 use testkit::{Outcome, Tally, config, try_case};
 
 /// Cases per property: the issue asks for at least 10,000 per public solver.
@@ -107,6 +107,78 @@ fn grids_and_rk4_never_panic() {
             }
             Ok(Outcome::of(&r))
         });
+}
+
+#[test]
+fn usual_plants_discretize_and_respond() {
+    tally("usual_plants_discretize_and_respond")
+        .entry_points(
+            "`StateSpace::new`, `discretize`, `with_noise`, `discretize_noise`, `NoiseDiscrete::factor`, `response`, \
+             `transition_matrix`",
+        )
+        .input_classes("A, B in [-3, 3], dt in [0, 2], noise intensity in [0, 2], each ordinary 15 in 16, else nasty")
+        .run(
+            config(CASES),
+            (proptest::array::uniform6(often(-3.0, 3.0)), often(0.0, 2.0), often(0.0, 2.0)),
+            |(v, dt, w)| {
+                let a = Matrix2::new(v[0], v[1], v[2], v[3]);
+                let plant = try_case!(StateSpace::new(a, Vector2::new(v[4], v[5])));
+                let phi = try_case!(transition_matrix(&a, dt));
+                let d = try_case!(plant.discretize(dt));
+                prop_assert!(all_finite(d.phi.iter().chain(d.gamma.iter()).chain(phi.iter()).copied()));
+                let noisy = try_case!(plant.with_noise(Matrix2::identity(), Matrix2::identity() * w));
+                let nd = try_case!(discretize_noise(noisy.a(), noisy.diffusion().unwrap_or(&Matrix2::zeros()), dt));
+                prop_assert!(all_finite(nd.covariance.iter().chain(nd.factor().iter()).copied()));
+                let x = try_case!(plant.response(&Vector2::new(1.0, -1.0), &Vector1::new(w), dt));
+                prop_assert!(all_finite(x.iter().copied()));
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+#[test]
+fn usual_pitch_models_and_grids() {
+    tally("usual_pitch_models_and_grids")
+        .entry_points("`PitchModel::new`, `transition`, `response`, `TimeGrid::new`, `integrate` (x' = -x)")
+        .input_classes(
+            "J in [0.1, 5], B in [0, 2], state and torque in [-3, 3], t in [0, 5], grid start in [0, 1] and step \
+             in [0.001, 0.1], each ordinary 15 in 16, else nasty; grids of 1..1000 steps (7 in 8), else a nasty end",
+        )
+        .run(
+            config(CASES),
+            (
+                (often(0.1, 5.0), often(0.0, 2.0), proptest::array::uniform2(often(-3.0, 3.0)), often(-3.0, 3.0)),
+                often(0.0, 5.0),
+                (often(0.0, 1.0), often(0.001, 0.1), 1u32..1000, proptest::option::weighted(0.125, nasty())),
+            ),
+            |((j, b, x, u), t, (t0, dt, steps, end))| {
+                let p = try_case!(PitchModel::new(j, b));
+                let phi = try_case!(p.transition(t));
+                let x = try_case!(p.response(&Vector2::from(x), u, t));
+                prop_assert!(all_finite(phi.iter().chain(x.iter()).copied()));
+                let grid = try_case!(TimeGrid::new(t0, end.unwrap_or(t0 + f64::from(steps) * dt), dt));
+                if grid.steps() > 10_000 {
+                    return Ok(Outcome::Skipped("grid over 10,000 steps"));
+                }
+                let end = try_case!(lti::integrate(
+                    &grid,
+                    &Vector1::new(1.0),
+                    |_, x| -x,
+                    |_, _, _| ControlFlow::Continue(())
+                ));
+                // Oracle: RK4 on x' = -x multiplies by R(h) = 1 - h + h^2/2 - h^3/6 + h^4/24 per step.
+                let h = grid.dt();
+                let r = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
+                let expected = r.powi(i32::try_from(grid.steps()).unwrap_or(i32::MAX));
+                prop_assert!(
+                    (end[0] - expected).abs() <= 1e-9 * expected.abs().max(1e-300),
+                    "{} vs {}",
+                    end[0],
+                    expected
+                );
+                Ok(Outcome::Ok)
+            },
+        );
 }
 
 #[test]

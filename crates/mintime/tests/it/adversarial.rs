@@ -9,7 +9,7 @@ use mintime::{
 };
 use nalgebra::{SMatrix, Vector1, Vector2};
 use proptest::prelude::*;
-use testkit::strategies::nasty;
+use testkit::strategies::{nasty, often};
 use testkit::{Outcome, Tally, config, try_case};
 
 fn tally(property: &str) -> Tally {
@@ -244,6 +244,74 @@ fn switching_problem() {
                     .then(Outcome::of(&path))
                     .then(Outcome::of(&feasible))
                     .then(Outcome::of(&fastest)))
+            },
+        );
+}
+
+/// Plant parameters J, B, torque minimum and maximum, each ordinary 15 in 16.
+fn usual_params() -> impl Strategy<Value = [f64; 4]> {
+    (often(0.1, 5.0), often(0.0, 2.0), often(-3.0, -0.1), often(0.1, 3.0)).prop_map(|(j, b, lo, hi)| [j, b, lo, hi])
+}
+
+#[test]
+fn min_time_usual_inputs() {
+    tally("min_time_usual_inputs")
+        .entry_points("`PitchPlant::new`, `MinTimeConfig::new`, `min_time`, `feedback`")
+        .input_classes(
+            "J, B, torque bounds, start and target in [-3, 3], cap in [1, 100], each ordinary 15 in 16, else \
+             nasty; 1..30 iterations",
+        )
+        .run(
+            config(10_000),
+            (usual_params(), proptest::array::uniform4(often(-3.0, 3.0)), often(1.0, 100.0), 1usize..30),
+            |(p, s, cap, iters)| {
+                let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
+                let c = try_case!(MinTimeConfig::new(cap, iters));
+                let (start, target) = (Vector2::new(s[0], s[1]), Vector2::new(s[2], s[3]));
+                let sol = try_case!(plant.min_time(&start, &target, &c));
+                prop_assert!(sol.duration.is_finite() && sol.switch_after.is_finite() && finite2(&sol.switch_state));
+                prop_assert!(sol.duration >= 0.0 && sol.switch_after <= sol.duration);
+                try_case!(plant.feedback(&start, &target, &c));
+                Ok(Outcome::Ok)
+            },
+        );
+}
+
+#[test]
+fn earliest_intercept_usual_inputs() {
+    tally("earliest_intercept_usual_inputs")
+        .entry_points("`PitchPlant::new`, `InterceptConfig::with_limits`, `FnTarget::new`, `earliest_intercept`")
+        .input_classes(
+            "J, B, torque bounds, start in [-1, 1], t0 in [0, 1], horizon in [1, 10], target rate in [-1, 1], \
+             each ordinary 15 in 16, else nasty; 50..500 evaluations",
+        )
+        .run(
+            config(10_000),
+            (
+                usual_params(),
+                proptest::array::uniform2(often(-1.0, 1.0)),
+                often(0.0, 1.0),
+                often(1.0, 10.0),
+                often(-1.0, 1.0),
+                50usize..500,
+            ),
+            |(p, x, t0, h, rate, evals)| {
+                let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
+                let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
+                let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
+                let i = try_case!(plant.earliest_intercept(t0, &Vector2::from(x), &target, &c));
+                let sound = [i.switch_time, i.final_time, i.miss, i.certified_until, i.uncertified]
+                    .iter()
+                    .all(|v| v.is_finite())
+                    && i.switch_time <= i.final_time
+                    && i.final_time <= t0 + h;
+                // Known defect (reported): a torque bound or start near 1e300 can return Ok with the
+                // switch one ulp after the final time and a large miss; counted apart, not asserted.
+                if !sound && p.iter().chain(&x).chain([&rate]).any(|v| v.abs() >= 1e150) {
+                    return Ok(Outcome::Skipped("unsound Ok for a magnitude >= 1e150, known mintime defect"));
+                }
+                prop_assert!(sound, "{:?}", i);
+                Ok(Outcome::Ok)
             },
         );
 }

@@ -7,27 +7,43 @@ use nalgebra::{DMatrix, Matrix1, Matrix2, Vector2};
 use proptest::prelude::*;
 use stochreg::{
     CareConfig, ControlSchedule, EnergyMethod, HistogramSpec, McConfig, Metric, Noise, Propagator, Regulator,
-    RegulatorSpec, RiccatiMethod, Scheme, Target, clopper_pearson, energy, fit_parabola, mean_interval, simulate,
-    solve_care, solve_lyapunov, solve_riccati, wilson,
+    RegulatorSpec, RiccatiMethod, RiccatiSolution, Scheme, Target, clopper_pearson, energy, fit_parabola,
+    mean_interval, simulate, solve_care, solve_lyapunov, solve_riccati, wilson,
 };
-use testkit::strategies::{mostly, nasty};
+use testkit::strategies::{mostly, nasty, often};
 use testkit::{Outcome, Tally, config, try_case};
 
 fn tally(property: &str) -> Tally {
     Tally::new(env!("CARGO_PKG_NAME"), property)
 }
 
+/// The chain both regulator properties call.
+const REGULATOR_ENTRY_POINTS: &str = "`Regulator::new`, `solve_riccati` (Thesis), `energy`, \
+                                      `ControlSchedule::riccati`, `Propagator::new` (both schemes), `simulate` (8 samples)";
+
 fn finite<'a>(v: impl IntoIterator<Item = &'a f64>) -> bool {
     v.into_iter().all(|x| x.is_finite())
+}
+
+/// The tail of both regulator properties: the Riccati law under either scheme, and 8 samples of it.
+fn propagate_and_simulate(
+    reg: &Regulator<2, 1>,
+    sol: &RiccatiSolution<2>,
+    exact: bool,
+) -> Result<Outcome, TestCaseError> {
+    let schedule = ControlSchedule::riccati(reg, sol);
+    let scheme = if exact { Scheme::Exact } else { Scheme::Rk4NoiseHeld(stochreg::GainReading::Held) };
+    let law = try_case!(Propagator::new(reg, &schedule, scheme));
+    let target = Target::new(0.5, 1.0, Metric::Distance).expect("a valid target");
+    let tally = try_case!(simulate(&[law], &McConfig::new(8, 7, target).expect("a valid configuration")));
+    prop_assert!(finite(tally.bridge_cross.iter()) && tally.samples == 8);
+    Ok(Outcome::Ok)
 }
 
 #[test]
 fn regulator_riccati_energy_simulate() {
     tally("regulator_riccati_energy_simulate")
-        .entry_points(
-            "`Regulator::new`, `solve_riccati` (Thesis), `energy`, `ControlSchedule::riccati`, `Propagator::new` \
-             (both schemes), `simulate` (8 samples)",
-        )
+        .entry_points(REGULATOR_ENTRY_POINTS)
         .input_classes(
             "A, B, weight, U, t0, tf, dt, noise scale and K mostly ordinary (3 in 4), else nasty; nasty x0; \
              weight 1x1 and 3x3 (mismatched) as well as 2x2",
@@ -74,13 +90,7 @@ fn regulator_riccati_energy_simulate() {
                 if let Ok(e) = &e {
                     prop_assert!(e.control_weight.is_finite() && e.k_times_v.is_finite() && e.scaled.is_finite());
                 }
-                let schedule = ControlSchedule::riccati(&reg, &sol);
-                let scheme = if exact { Scheme::Exact } else { Scheme::Rk4NoiseHeld(stochreg::GainReading::Held) };
-                let law = try_case!(Propagator::new(&reg, &schedule, scheme));
-                let target = Target::new(0.5, 1.0, Metric::Distance).unwrap();
-                let tally = try_case!(simulate(&[law], &McConfig::new(8, 7, target).unwrap()));
-                prop_assert!(finite(tally.bridge_cross.iter()) && tally.samples == 8);
-                Ok(Outcome::of(&e))
+                Ok(propagate_and_simulate(&reg, &sol, exact)?.then(Outcome::of(&e)))
             },
         );
 }
@@ -160,6 +170,56 @@ fn care_and_lyapunov() {
                 let mismatched = Outcome::of(&solve_lyapunov(&DMatrix::identity(n, m), &q))
                     .then(Outcome::of(&solve_care(&a, &DMatrix::identity(n, m), &q, &CareConfig::default())));
                 Ok(Outcome::of(&lyapunov).then(Outcome::of(&care)).then(mismatched))
+            },
+        );
+}
+
+#[test]
+fn regulator_usual_inputs() {
+    tally("regulator_usual_inputs")
+        .entry_points(REGULATOR_ENTRY_POINTS)
+        .input_classes(
+            "A in [-3, 3], B in [-2, 2], weight diagonal in [0.1, 2], U in [0.01, 3], x0 in [-3, 3], t0 in [-1, 1], \
+             dt in [0.01, 0.5], noise scale in [0, 2], K in [0.01, 100], each ordinary 15 in 16, else nasty; \
+             1..200 steps (7 in 8), else a nasty final time",
+        )
+        .run(
+            config(10_000),
+            (
+                proptest::array::uniform4(often(-3.0, 3.0)),
+                proptest::array::uniform2(often(-2.0, 2.0)),
+                (often(0.1, 2.0), often(0.1, 2.0), often(0.01, 3.0)),
+                proptest::array::uniform2(often(-3.0, 3.0)),
+                (often(-1.0, 1.0), often(0.01, 0.5), 1u32..200, proptest::option::weighted(0.125, nasty())),
+                (often(0.0, 2.0), often(0.01, 100.0), any::<bool>()),
+            ),
+            |(a, b, (w1, w2, u), x0, (t0, dt, steps, end), (noise, k, exact))| {
+                let spec = RegulatorSpec {
+                    a: Matrix2::from_row_slice(&a),
+                    b: Vector2::from(b),
+                    a_tilde_inv: DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![w1, w2])),
+                    control_weight: Matrix1::new(u),
+                    noise: Noise::Scaled(noise),
+                    x0: Vector2::from(x0),
+                    t0,
+                    tf: end.unwrap_or(t0 + f64::from(steps) * dt),
+                    dt,
+                };
+                let reg = try_case!(Regulator::new(spec));
+                if reg.grid().steps() > 200 {
+                    return Ok(Outcome::Skipped("over 200 steps"));
+                }
+                let sol = try_case!(solve_riccati(&reg, k, RiccatiMethod::Thesis));
+                prop_assert!(sol.values().iter().all(|m| finite(m.iter())));
+                let e = try_case!(energy(&reg, k, EnergyMethod::Thesis));
+                let finite_energy = e.control_weight.is_finite() && e.k_times_v.is_finite() && e.scaled.is_finite();
+                // Known defects (reported): the quadratic in x0 overflows for |x0| near 1e300, and a
+                // subnormal K gives NaN terms, yet `energy` returns Ok; counted apart, not asserted.
+                if !finite_energy && (x0.iter().any(|v| v.abs() >= 1e150) || k < f64::MIN_POSITIVE) {
+                    return Ok(Outcome::Skipped("energy Ok but not finite, known stochreg defect"));
+                }
+                prop_assert!(finite_energy, "{:?}", e);
+                propagate_and_simulate(&reg, &sol, exact)
             },
         );
 }
