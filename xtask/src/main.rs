@@ -5,13 +5,14 @@
 mod bench;
 mod engage;
 mod plot;
+mod reliability;
 mod report;
 mod reproduce;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <reproduce [--check] [--quiet] | bench [--json] [--peers] | engage SCENARIO.toml [--plot FILE.svg]>";
+const USAGE: &str = "usage: cargo xtask <reproduce [--check] [--quiet] | reliability [--check] [--from DIR] | bench [--json] [--peers] | engage SCENARIO.toml [--plot FILE.svg]>";
 
 /// The workspace root: the parent of this crate's manifest directory.
 fn project_root() -> PathBuf {
@@ -42,6 +43,21 @@ fn main() -> ExitCode {
                 }
             }
             reproduce::run(&project_root(), check, quiet)
+        }
+        "reliability" => {
+            let mut options = reliability::ReliabilityOptions { check: false, from: None };
+            let mut flags = rest.iter();
+            while let Some(flag) = flags.next() {
+                match flag.as_str() {
+                    "--check" => options.check = true,
+                    "--from" => match flags.next() {
+                        Some(dir) => options.from = Some(PathBuf::from(dir)),
+                        None => return usage_error("--from needs a directory of tallies"),
+                    },
+                    other => return usage_error(&format!("unknown flag `{other}` for reliability")),
+                }
+            }
+            reliability::run(&project_root(), &options)
         }
         "bench" => {
             let mut options = bench::BenchOptions { json: false, peers: false };
