@@ -119,6 +119,21 @@ pub enum Error {
         /// Time up to which the absence of an intercept was certified.
         certified_until: f64,
     },
+    /// The intercept time is bracketed, but the one-switch control found there
+    /// misses the target by more than the bracket allows: its switch time cannot
+    /// be resolved in f64 (for instance torque bounds of very different magnitude,
+    /// where a switch one ulp later changes the final rate by more than the target).
+    #[error(
+        "intercept at t = {final_time} bracketed, but its one-switch control misses by {miss} (allowed {tolerance})"
+    )]
+    UnresolvedIntercept {
+        /// The bracketed intercept time.
+        final_time: f64,
+        /// |x(tf) - y(tf)| of the best one-switch control found.
+        miss: f64,
+        /// The miss the bracket allows.
+        tolerance: f64,
+    },
     /// A control level of a switching schedule lies outside the input's bounds.
     #[error("input {input}: level {level} lies outside [{lower}, {upper}]")]
     LevelOutOfBounds {

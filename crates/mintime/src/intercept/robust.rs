@@ -106,7 +106,9 @@ pub struct Intercept {
     pub switch_time: f64,
     /// Absolute intercept time tf.
     pub final_time: f64,
-    /// |x(tf) - y(tf)| of the returned control.
+    /// |x(tf) - y(tf)| of the returned control: at most 1e-9 (1 + |y(tf)|) plus
+    /// the variation of the membership gap across the final time bracket (the
+    /// miss the time tolerance allows, tiny unless the plant sweeps far within it).
     pub miss: f64,
     /// No admissible control meets the target anywhere in [t0, `certified_until`)
     /// except possibly inside the `uncertified` probes.
@@ -126,7 +128,9 @@ impl PitchPlant {
     /// [`Error::NonFiniteValue`] for a bad start; [`Error::TargetNotFinite`],
     /// [`Error::OutsideTargetDomain`] for a bad target; [`Error::NoIntercept`]
     /// when the scan reaches the horizon; [`Error::ScanBudget`] when the
-    /// evaluation budget runs out first.
+    /// evaluation budget runs out first (in the scan or in the final bisection);
+    /// [`Error::UnresolvedIntercept`] when the intercept time is bracketed but no
+    /// representable switch time meets the target there.
     ///
     /// # Example
     /// ```
@@ -197,7 +201,7 @@ impl PitchPlant {
                 if miss <= tiny {
                     return Intercept {
                         first: g.first,
-                        switch_time: t0 + g.switch_after,
+                        switch_time: (t0 + g.switch_after).min(t),
                         final_time: t,
                         miss,
                         certified_until: t,
@@ -304,45 +308,66 @@ impl PitchPlant {
     ) -> Result<Intercept> {
         let certified_until = lo;
         let mut side = 0;
-        while hi - lo > config.time_tolerance && evaluations < config.max_evaluations {
+        // The gaps at the bracket's ends (g_lo, g_hi carry the Illinois weights).
+        let (mut gap_lo, mut gap_hi) = (g_lo, g_hi);
+        // Once the bracket is within the time tolerance, the boundary control at hi must meet
+        // the target as closely as the gap varies across the bracket (the miss the time
+        // tolerance allows). Where it misses by more, the matching switch time was lost to
+        // rounding (torque bounds of very different size): keep halving the bracket down to
+        // adjacent floats, and report the intercept unresolved if that does not help.
+        let mut bisect_only = false;
+        loop {
+            if hi - lo <= config.time_tolerance || g_hi == 0.0 || bisect_only {
+                let z = checked_state(target, hi)?;
+                let g = gap(self, x0, hi - t0, &z);
+                let end = self.one_switch(x0, g.first, g.switch_after, hi - t0);
+                let miss = magnitude(&(end - z));
+                let tolerance = 1e-9 * (1.0 + magnitude(&z)) + gap_lo.abs() + gap_hi.abs();
+                if miss <= tolerance {
+                    return Intercept {
+                        first: g.first,
+                        // t0 + (hi - t0) can round one ulp past hi.
+                        switch_time: (t0 + g.switch_after).min(hi),
+                        final_time: hi,
+                        miss,
+                        certified_until,
+                        uncertified,
+                        evaluations,
+                    }
+                    .checked();
+                }
+                let mid = 0.5 * (lo + hi);
+                // No float lies between lo and hi, or the gap vanishes at hi, yet the
+                // control misses: the switch time is not resolvable.
+                if !(mid > lo && mid < hi) || g_hi == 0.0 {
+                    return Err(Error::UnresolvedIntercept { final_time: hi, miss, tolerance });
+                }
+                bisect_only = true;
+            }
+            if evaluations >= config.max_evaluations {
+                // The budget ran out inside the bracket: hi is reachable, but not yet the earliest time.
+                return Err(Error::ScanBudget { limit: config.max_evaluations, certified_until: lo });
+            }
             let secant = hi - g_hi * (hi - lo) / (g_hi - g_lo);
             let mid = 0.5 * (lo + hi);
-            let t = if secant > lo && secant < hi && secant.is_finite() { secant } else { mid };
+            let t = if !bisect_only && secant > lo && secant < hi && secant.is_finite() { secant } else { mid };
             evaluations += 1;
             let z = checked_state(target, t)?;
             let g = gap(self, x0, t - t0, &z).gap;
             if g > 0.0 {
-                lo = t;
-                g_lo = g;
+                (lo, g_lo, gap_lo) = (t, g, g);
                 if side == -1 {
                     g_hi *= 0.5;
                 }
                 side = -1;
             } else {
-                hi = t;
-                g_hi = g;
+                (hi, g_hi, gap_hi) = (t, g, g);
                 if side == 1 {
                     g_lo *= 0.5;
                 }
                 side = 1;
             }
-            if g == 0.0 {
-                break;
-            }
         }
-        let z = checked_state(target, hi)?;
-        let g = gap(self, x0, hi - t0, &z);
-        let end = self.one_switch(x0, g.first, g.switch_after, hi - t0);
-        Intercept {
-            first: g.first,
-            switch_time: t0 + g.switch_after,
-            final_time: hi,
-            miss: magnitude(&(end - z)),
-            certified_until,
-            uncertified,
-            evaluations,
-        }
-        .checked()
     }
 }
 

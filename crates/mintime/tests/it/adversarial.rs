@@ -4,8 +4,8 @@
 //! renders those tallies into docs/reliability.md. The seed is fixed (`testkit::config`).
 
 use mintime::{
-    DerivativeReading, Dynamics, FinalTimeReading, FnTarget, InputChannel, InterceptConfig, MinTimeConfig, PitchPlant,
-    SampledTarget, Schedule, SwitchConfig, SwitchingProblem, TerminalTarget, ThesisConfig, ode_target,
+    DerivativeReading, Dynamics, FinalTimeReading, FnTarget, InputChannel, Intercept, InterceptConfig, MinTimeConfig,
+    PitchPlant, SampledTarget, Schedule, SwitchConfig, SwitchingProblem, TerminalTarget, ThesisConfig, ode_target,
 };
 use nalgebra::{SMatrix, Vector1, Vector2};
 use proptest::prelude::*;
@@ -99,14 +99,32 @@ fn targets() {
         );
 }
 
+/// An `Ok` intercept of the target (1 + rate t, rate) from `x0` at `t0` is finite, switches no
+/// later than it ends and ends within the horizon. For a plant and start of ordinary size
+/// (`tight`) it also reports the miss its control really has and meets the target to 1e-6 of
+/// its size. With torques near 1e300 the state sweeps so far within the final-time tolerance
+/// that the miss that tolerance allows is large (and reported), and one ulp of the absolute
+/// switch time moves the recomputed miss by more than the miss itself.
+#[allow(clippy::too_many_arguments)]
+fn sound(plant: &PitchPlant, x0: &Vector2<f64>, i: &Intercept, rate: f64, t0: f64, horizon: f64, tight: bool) -> bool {
+    let y = Vector2::new(1.0 + rate * i.final_time, rate);
+    let control = plant.one_switch(x0, i.first, i.switch_time - t0, i.final_time - t0);
+    let d = control - y;
+    let recomputed = d[0].hypot(d[1]);
+    [i.switch_time, i.final_time, i.miss, i.certified_until, i.uncertified].iter().all(|v| v.is_finite())
+        && t0 <= i.switch_time
+        && i.switch_time <= i.final_time
+        && i.final_time <= t0 + horizon
+        && (!tight || ((recomputed - i.miss).abs() <= 1e-9 * (1.0 + i.miss) && i.miss <= 1e-6 * (1.0 + y.amax())))
+}
+
 #[test]
 fn earliest_intercept() {
     // Each intercept search evaluates the target up to max_evaluations times.
     tally("earliest_intercept")
         .entry_points("`PitchPlant::new`, `InterceptConfig::with_limits`, `FnTarget::new`, `earliest_intercept`")
         .input_classes(
-            "plant parameters as above, nasty start, t0, horizon and target rate (beyond reach), 1..200 evaluations; \
-             finite check skipped for magnitudes >= 1e150 (known defect)",
+            "plant parameters as above, nasty start, t0, horizon and target rate (beyond reach), 1..200 evaluations",
         )
         .run(
             config(10_000),
@@ -115,17 +133,10 @@ fn earliest_intercept() {
                 let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
                 let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
                 let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
-                // Known defect (reported, intercept/ is not ours to edit): a start 1e300 away with a
-                // subnormal horizon returns Ok with miss = inf; the finite check skips |values| >= 1e150.
-                let huge = x.iter().chain([&rate]).any(|v| v.abs() >= 1e150);
-                let i = try_case!(plant.earliest_intercept(t0, &Vector2::from(x), &target, &c));
-                if !huge {
-                    prop_assert!(
-                        [i.switch_time, i.final_time, i.miss, i.certified_until, i.uncertified]
-                            .iter()
-                            .all(|v| v.is_finite())
-                    );
-                }
+                let x0 = Vector2::from(x);
+                let i = try_case!(plant.earliest_intercept(t0, &x0, &target, &c));
+                let ordinary = p.iter().chain(&x).chain([&rate]).all(|v| v.abs() <= 1e6) && p[0] >= 1e-6;
+                prop_assert!(sound(&plant, &x0, &i, rate, t0, h, ordinary), "{:?}", i);
                 Ok(Outcome::Ok)
             },
         );
@@ -299,18 +310,10 @@ fn earliest_intercept_usual_inputs() {
                 let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
                 let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
                 let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
-                let i = try_case!(plant.earliest_intercept(t0, &Vector2::from(x), &target, &c));
-                let sound = [i.switch_time, i.final_time, i.miss, i.certified_until, i.uncertified]
-                    .iter()
-                    .all(|v| v.is_finite())
-                    && i.switch_time <= i.final_time
-                    && i.final_time <= t0 + h;
-                // Known defect (reported): a torque bound or start near 1e300 can return Ok with the
-                // switch one ulp after the final time and a large miss; counted apart, not asserted.
-                if !sound && p.iter().chain(&x).chain([&rate]).any(|v| v.abs() >= 1e150) {
-                    return Ok(Outcome::Skipped("unsound Ok for a magnitude >= 1e150, known mintime defect"));
-                }
-                prop_assert!(sound, "{:?}", i);
+                let x0 = Vector2::from(x);
+                let i = try_case!(plant.earliest_intercept(t0, &x0, &target, &c));
+                let ordinary = p.iter().chain(&x).chain([&rate]).all(|v| v.abs() <= 1e6) && p[0] >= 1e-6;
+                prop_assert!(sound(&plant, &x0, &i, rate, t0, h, ordinary), "{:?}", i);
                 Ok(Outcome::Ok)
             },
         );

@@ -118,3 +118,23 @@ fn thesis_grid_too_fine_for_memory_is_an_error() {
     assert!(matches!(r, Err(Error::InvalidParameter { what: "horizon / grid_step", .. })), "{r:?}");
     assert!(ThesisConfig::new(1e-6, 10.0, 5, DerivativeReading::Corrected, FinalTimeReading::GridMinimum).is_ok());
 }
+
+#[test]
+fn torque_bounds_of_very_different_size_give_no_unsound_intercept() {
+    // Found by the adversarial suite (earliest_intercept_usual_inputs): with Tmin = -1e300 a
+    // switch one ulp later changes the final rate by more than the target's, so no representable
+    // switch time meets the target. This returned Ok with the switch after the final time and a
+    // miss of 0.438; now the budget is reported, or, given room, the unresolved intercept.
+    let p = PitchPlant::new(4.953851979043799, 1.8555832462870436, -1e300, 2.5454630513965286).unwrap();
+    let rate = 0.6353636672863855;
+    let target = FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate).unwrap();
+    let x0 = Vector2::new(-0.14110010525751474, 0.846292519884819);
+    let tight = InterceptConfig::with_limits(4.611487741513533, 1e-3, 1e-9, 61, 4).unwrap();
+    let r = p.earliest_intercept(-1.0, &x0, &target, &tight);
+    assert!(matches!(r, Err(Error::ScanBudget { limit: 61, .. })), "{r:?}");
+    let roomy = InterceptConfig::with_limits(4.611487741513533, 1e-3, 1e-9, 100_000, 4).unwrap();
+    match p.earliest_intercept(-1.0, &x0, &target, &roomy) {
+        Err(Error::UnresolvedIntercept { miss, tolerance, .. }) => assert!(miss > tolerance, "{miss} vs {tolerance}"),
+        other => panic!("expected UnresolvedIntercept, got {other:?}"),
+    }
+}
