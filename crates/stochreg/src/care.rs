@@ -209,7 +209,8 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, config: 
 /// A, G = B V^-1 B^T / K, Q = the state weight of Eq. 3.8.
 ///
 /// # Errors
-/// [`Error::WeightNotPositive`] for a K that is not positive and finite, then
+/// [`Error::WeightNotPositive`] for a K that is not positive and finite,
+/// [`Error::InvalidParameter`] for a K whose reciprocal overflows, then
 /// as [`solve_care`] ([`Error::Singular`], [`Error::NotConverged`],
 /// [`Error::NotStable`], and [`Error::Lti`] if G = S / K overflows for a tiny K;
 /// a validated regulator has no dimension errors).

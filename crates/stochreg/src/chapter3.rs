@@ -25,7 +25,8 @@ pub const K_GRID: [f64; 6] = [0.6, 1.897_366_596_101_028, 6.0, 18.973_665_961_01
 /// # Errors
 /// [`crate::Error::Lti`] from the grid: [`lti::Error::StepNotPositive`] for a
 /// zero, negative or non-finite `dt`, [`lti::Error::StepDoesNotDivide`] if
-/// `dt` does not divide 3 s, [`lti::Error::InvalidHorizon`] for more than 1e12 steps.
+/// `dt` does not divide 3 s; [`crate::Error::InvalidCount`] for more than
+/// [`crate::MAX_GRID_STEPS`] steps (a `dt` below 3e-7 s).
 pub fn regulator(dt: f64) -> Result<Regulator<2, 1>> {
     regulator_with_noise(dt, Noise::Eq33)
 }
@@ -71,10 +72,12 @@ pub fn propagator(reg: &Regulator<2, 1>, k: f64, scheme: Scheme) -> Result<Propa
 ///
 /// # Errors
 /// From [`solve_riccati`]: [`crate::Error::WeightNotPositive`] for a K that is
-/// not positive and finite, [`crate::Error::RiccatiEscape`] when R(t) escapes,
+/// not positive and finite, [`crate::Error::InvalidParameter`] for a K whose
+/// reciprocal overflows, [`crate::Error::RiccatiEscape`] when R(t) escapes,
 /// [`crate::Error::NotConverged`] or [`crate::Error::InvalidParameter`] for the
 /// converged method; from [`Propagator::new`]: [`crate::Error::Lti`] when a
-/// step's discretization fails (under [`Scheme::Exact`]).
+/// step's discretization fails (under [`Scheme::Exact`]) and
+/// [`crate::Error::NonFiniteStepMap`] for a step map that is not finite.
 pub fn propagator_with(reg: &Regulator<2, 1>, k: f64, riccati: RiccatiMethod, scheme: Scheme) -> Result<Propagator<2>> {
     let sol = solve_riccati(reg, k, riccati)?;
     Propagator::new(reg, &ControlSchedule::riccati(reg, &sol), scheme)
@@ -99,10 +102,11 @@ pub fn benchmark_run(samples: u64, seed: u64) -> Result<Tally> {
 /// Kolmogorov-equation solver should agree with.
 ///
 /// # Errors
-/// [`crate::Error::WeightNotPositive`] for a K that is not positive and finite;
+/// [`crate::Error::WeightNotPositive`] for a K that is not positive and finite
+/// ([`crate::Error::InvalidParameter`] for one whose reciprocal overflows);
 /// [`crate::Error::InvalidCount`] for zero substeps, a substep count that
-/// overflows, or zero samples; [`crate::Error::Lti`] for a refined grid of
-/// more than 1e12 steps or a failed discretization; and the errors of
+/// overflows, a refined grid of more than [`crate::MAX_GRID_STEPS`] steps, or zero
+/// samples; [`crate::Error::Lti`] for a failed discretization; and the errors of
 /// [`solve_riccati`] with [`RiccatiMethod::CONVERGED`]
 /// ([`crate::Error::RiccatiEscape`], [`crate::Error::NotConverged`]).
 pub fn continuous_probability(k: f64, substeps: usize, samples: u64, seed: u64) -> Result<crate::Interval> {

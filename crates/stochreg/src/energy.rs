@@ -92,18 +92,29 @@ fn energy_on_grid<const N: usize, const M: usize>(
         iv += weight * (u.transpose() * reg.v() * u)[0];
     }
     let dt = reg.grid().dt();
-    Ok(EnergyTerms { k, control_weight: iu * dt, k_times_v: k * iv * dt, scaled: iv * dt / k })
+    let terms = EnergyTerms { k, control_weight: iu * dt, k_times_v: k * iv * dt, scaled: iv * dt / k };
+    // A finite problem can still overflow here: the quadratic in a start state near 1e300.
+    for form in EnergyForm::ALL {
+        let value = terms.get(form);
+        if !value.is_finite() {
+            return Err(Error::Lti(lti::Error::NonFiniteValue { what: form.label(), value }));
+        }
+    }
+    Ok(terms)
 }
 
 /// The noise-free energy of u_K in the three forms of [`EnergyForm`].
 ///
 /// # Errors
 /// [`Error::WeightNotPositive`] for a K that is not positive and finite;
-/// [`Error::InvalidParameter`] for a converged-method tolerance that is not
+/// [`Error::InvalidParameter`] for a K so small that 1/K overflows, and for a converged-method tolerance that is not
 /// positive and finite or more than [`crate::MAX_DOUBLINGS`] doublings; the errors of [`solve_riccati`]
 /// ([`Error::RiccatiEscape`], [`Error::NotConverged`]) and of
-/// [`Propagator::new`]; [`Error::Lti`] when a refined grid would exceed 1e12
-/// steps; and [`Error::NotConverged`] when the converged method runs out of doublings.
+/// [`Propagator::new`]; [`Error::InvalidCount`] when a refined grid would exceed
+/// [`crate::MAX_GRID_STEPS`] steps; [`Error::Lti`] ([`lti::Error::NonFiniteValue`],
+/// naming the form by its [`EnergyForm::label`]) when an energy term is not finite
+/// (the quadratic in a start state near 1e300 overflows); and [`Error::NotConverged`]
+/// when the converged method runs out of doublings.
 ///
 /// # Example
 /// ```

@@ -109,6 +109,22 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// A step map x_{k+1} = F_k x_k + c_k + L_k z_k of a [`crate::Propagator`]
+    /// has a NaN or infinite entry (a step too large for the scheme, or a
+    /// closed loop whose gains or feedforward overflow).
+    #[error("step map {map} of step {step} is not finite: [{row}, {col}] = {value}")]
+    NonFiniteStepMap {
+        /// The step (0-based: step k maps t_k to t_k+1).
+        step: usize,
+        /// Which part of the map (`"F"`, `"c"` or `"L"`).
+        map: &'static str,
+        /// Row of the first non-finite entry.
+        row: usize,
+        /// Its column (0 for c).
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
     /// A grid for the Kolmogorov solver too coarse to resolve the target set.
     #[error("grid too coarse: {what} = {cells}, at least {required} needed")]
     GridTooCoarse {

@@ -43,6 +43,24 @@ pub struct RegulatorSpec<const N: usize, const M: usize> {
     pub dt: f64,
 }
 
+/// Most grid steps a [`Regulator`] may have: [`crate::solve_riccati`] and
+/// [`crate::Propagator::new`] store one matrix (three for a propagator) per step, so a
+/// grid of 1e7 steps already takes hundreds of megabytes for two states, and
+/// `lti::TimeGrid`'s own limit of 1e12 steps would exhaust memory.
+pub const MAX_GRID_STEPS: usize = 10_000_000;
+
+/// [`Error::InvalidCount`] for more than [`MAX_GRID_STEPS`] steps.
+fn check_steps(steps: usize) -> Result<()> {
+    if steps > MAX_GRID_STEPS {
+        return Err(Error::InvalidCount {
+            what: "grid steps",
+            value: steps as u64,
+            reason: "must be at most 1e7 (MAX_GRID_STEPS): one matrix is stored per step",
+        });
+    }
+    Ok(())
+}
+
 /// A validated stochastic regulator problem (Eq. 3.1 with the weights of Eq. 3.2, 3.5 and 3.8).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Regulator<const N: usize, const M: usize> {
@@ -112,7 +130,8 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
     /// [`Error::InvalidParameter`] for a negative or non-finite noise scale;
     /// [`Error::Lti`] for a diffusion that is not symmetric positive
     /// semi-definite, and for the grid ([`lti::TimeGrid::new`]: a non-finite
-    /// time, a bad step, or a step that does not divide the horizon).
+    /// time, a bad step, or a step that does not divide the horizon);
+    /// [`Error::InvalidCount`] for a grid of more than [`MAX_GRID_STEPS`] steps.
     pub fn new(spec: RegulatorSpec<N, M>) -> Result<Self> {
         lti::finite_matrix("A", &spec.a)?;
         lti::finite_matrix("B", &spec.b)?;
@@ -148,6 +167,7 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
             }
         };
         let grid = lti::TimeGrid::new(spec.t0, spec.tf, spec.dt)?;
+        check_steps(grid.steps())?;
         Ok(Self {
             a: spec.a,
             b: spec.b,
@@ -164,9 +184,9 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
     /// The same problem on a grid with step `dt / substeps`.
     ///
     /// # Errors
-    /// [`Error::InvalidCount`] for zero substeps or a step count (steps times
-    /// substeps) that overflows `usize`; [`Error::Lti`] with
-    /// [`lti::Error::InvalidHorizon`] for more than 1e12 steps in all.
+    /// [`Error::InvalidCount`] for zero substeps, a step count (steps times
+    /// substeps) that overflows `usize`, or more than [`MAX_GRID_STEPS`] steps in all;
+    /// [`Error::Lti`] if the refined grid is invalid for `lti::TimeGrid`.
     pub fn refined(&self, substeps: usize) -> Result<Self> {
         if substeps == 0 {
             return Err(Error::InvalidCount { what: "substeps", value: 0, reason: "must be >= 1" });
@@ -176,6 +196,7 @@ impl<const N: usize, const M: usize> Regulator<N, M> {
             value: substeps as u64,
             reason: "steps times substeps overflows",
         })?;
+        check_steps(steps)?;
         let grid = lti::TimeGrid::from_steps(self.grid.t0(), self.grid.dt() / substeps as f64, steps)?;
         Ok(Self { grid, ..self.clone() })
     }
@@ -300,8 +321,34 @@ mod tests {
         // 30 steps times usize::MAX substeps used to overflow (a panic in debug builds).
         let reg = chapter3::regulator(0.1).unwrap();
         assert!(matches!(reg.refined(usize::MAX), Err(Error::InvalidCount { what: "substeps", .. })));
-        assert!(matches!(reg.refined(1 << 40), Err(Error::Lti(lti::Error::InvalidHorizon { .. }))));
         assert!(matches!(reg.refined(0), Err(Error::InvalidCount { .. })));
         assert_eq!(reg.refined(4).unwrap().grid().steps(), 120);
+    }
+
+    #[test]
+    fn grids_beyond_the_step_cap_are_refused() {
+        // One matrix per step: 1e12 steps (lti's limit) would exhaust memory; 1e7 is the cap.
+        let reg = chapter3::regulator(0.1).unwrap();
+        let over = reg.refined(1 << 40);
+        assert!(
+            matches!(over, Err(Error::InvalidCount { what: "grid steps", value, .. }) if value == 30 << 40),
+            "{over:?}"
+        );
+        let r = reg.refined(333_334); // 10,000,020 steps
+        assert!(matches!(r, Err(Error::InvalidCount { what: "grid steps", value: 10_000_020, .. })), "{r:?}");
+        // A long horizon at a fine step: 1e8 s at 0.01 s is 1e10 steps.
+        let spec = crate::RegulatorSpec {
+            a: nalgebra::Matrix2::new(0.0, 1.0, -2.0, -3.0),
+            b: nalgebra::Vector2::new(0.0, 1.0),
+            a_tilde_inv: nalgebra::DMatrix::identity(2, 2),
+            control_weight: nalgebra::Matrix1::new(1.0),
+            noise: crate::Noise::Eq33,
+            x0: nalgebra::Vector2::new(1.0, 1.0),
+            t0: 0.0,
+            tf: 1e8,
+            dt: 0.01,
+        };
+        let long = crate::Regulator::new(spec);
+        assert!(matches!(long, Err(Error::InvalidCount { what: "grid steps", .. })), "{long:?}");
     }
 }

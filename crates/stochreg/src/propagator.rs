@@ -55,6 +55,23 @@ fn to_array<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> [[f64; C]
     out
 }
 
+/// [`Error::NonFiniteStepMap`] for the first NaN or infinite entry of one part of step `step`'s map.
+fn check_step_map<const R: usize, const C: usize>(
+    step: usize,
+    map: &'static str,
+    m: &SMatrix<f64, R, C>,
+) -> Result<()> {
+    for col in 0..C {
+        for row in 0..R {
+            let value = m[(row, col)];
+            if !value.is_finite() {
+                return Err(Error::NonFiniteStepMap { step, map, row, col, value });
+            }
+        }
+    }
+    Ok(())
+}
+
 impl<const N: usize> Propagator<N> {
     /// Precomputes the step maps of the closed loop of `reg` under `schedule`.
     ///
@@ -64,7 +81,10 @@ impl<const N: usize> Propagator<N> {
     /// discretizations: for a Q that fails [`lti::discretize_noise`]'s checks,
     /// and under [`Scheme::Exact`] for a closed loop A - B G_k with an
     /// overflowing entry ([`lti::Error::NonFiniteEntry`]) or exponential
-    /// ([`lti::Error::ExponentialOverflow`]).
+    /// ([`lti::Error::ExponentialOverflow`]); [`Error::NonFiniteStepMap`] naming
+    /// the step for a map F_k, c_k or L_k with a NaN or infinite entry (under
+    /// [`Scheme::Rk4NoiseHeld`] for a step so large that (h A)^4 overflows, under
+    /// either scheme for gains or a feedforward whose products overflow).
     pub fn new<const M: usize>(
         reg: &Regulator<N, M>,
         schedule: &ControlSchedule<N, M>,
@@ -125,6 +145,9 @@ impl<const N: usize> Propagator<N> {
                     (fk, ck, hk * q_factor / h.sqrt())
                 }
             };
+            check_step_map(k, "F", &fk)?;
+            check_step_map(k, "c", &ck)?;
+            check_step_map(k, "L", &lk)?;
             f.push(to_array(&fk));
             c.push(<[f64; N]>::from(ck));
             l.push(to_array(&lk));

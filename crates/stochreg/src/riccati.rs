@@ -76,9 +76,22 @@ impl<const N: usize> RiccatiSolution<N> {
     }
 }
 
-/// Checks that K of Eq. 3.5 is positive and finite.
+/// Checks that K of Eq. 3.5 is positive and finite ([`Error::WeightNotPositive`]), and that
+/// 1/K is finite ([`Error::InvalidParameter`]): Eq. 3.6 and 3.7 divide by K, and for a
+/// subnormal K below about 5.6e-309 (1/f64::MAX) the gains V^-1 B^T R / K become
+/// 0 * inf = NaN where R = 0, at tf.
 pub(crate) fn check_k(k: f64) -> Result<f64> {
-    if k.is_finite() && k > 0.0 { Ok(k) } else { Err(Error::WeightNotPositive { k }) }
+    if !(k.is_finite() && k > 0.0) {
+        return Err(Error::WeightNotPositive { k });
+    }
+    if !(1.0 / k).is_finite() {
+        return Err(Error::InvalidParameter {
+            what: "K",
+            value: k,
+            reason: "1/K overflows: K must be at least about 5.6e-309",
+        });
+    }
+    Ok(k)
 }
 
 /// dR/dtau in backward time tau = tf - t: Eq. 3.7 with its sign flipped.
@@ -127,7 +140,8 @@ fn integrate<const N: usize, const M: usize>(
 /// Solves Eq. 3.7 backward from R(tf) = 0 on the regulator's grid for the weight K.
 ///
 /// # Errors
-/// [`Error::WeightNotPositive`] for K <= 0 or non-finite; [`Error::RiccatiEscape`]
+/// [`Error::WeightNotPositive`] for K <= 0 or non-finite; [`Error::InvalidParameter`]
+/// for a K so small that 1/K overflows (below about 5.6e-309); [`Error::RiccatiEscape`]
 /// if R leaves every bound before t0 (with the thesis's step this happens for K
 /// so small that RK4 at 0.1 s is unstable); [`Error::NotConverged`] if the
 /// converged method exhausts its doublings; [`Error::InvalidParameter`] for a
@@ -289,6 +303,11 @@ mod tests {
         for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(solve_riccati(&reg, k, RiccatiMethod::Thesis), Err(Error::WeightNotPositive { .. })));
         }
+        // Positive but 1/K overflows: refused up front, naming K.
+        let tiny = f64::MIN_POSITIVE / 4.0;
+        let r = solve_riccati(&reg, tiny, RiccatiMethod::Thesis);
+        assert!(matches!(r, Err(Error::InvalidParameter { what: "K", value, .. }) if value == tiny), "{r:?}");
+        assert!(check_k(1e-308).is_ok());
     }
 
     #[test]

@@ -38,6 +38,7 @@ impl SearchConfig {
     ///
     /// # Errors
     /// [`Error::WeightNotPositive`] for a K that is not positive and finite,
+    /// [`Error::InvalidParameter`] for a K whose reciprocal overflows (below about 5.6e-309),
     /// [`Error::InvalidCount`] for a grid of fewer than three,
     /// [`Error::InvalidParameter`] if it is not strictly increasing.
     pub fn new(k_grid: Vec<f64>, mc: McConfig, golden_iterations: usize) -> Result<Self> {

@@ -89,6 +89,14 @@ impl RegulatorPilot {
             tf: settings.horizon,
             dt: settings.step,
         })?;
+        // stochreg refuses a K whose reciprocal overflows; name the setting here instead.
+        if !(1.0 / settings.weight_k).is_finite() {
+            return Err(crate::Error::InvalidParameter {
+                what: "weight_k",
+                value: settings.weight_k,
+                reason: "1/K overflows (K below about 5.6e-309)",
+            });
+        }
         let riccati = solve_riccati(&regulator, settings.weight_k, RiccatiMethod::Thesis)?;
         let schedule = ControlSchedule::riccati(&regulator, &riccati);
         let gains: Vec<_> = schedule.gains().iter().map(|g| RowVector2::new(g[(0, 0)], g[(0, 1)])).collect();

@@ -212,19 +212,18 @@ fn regulator_usual_inputs() {
                 let sol = try_case!(solve_riccati(&reg, k, RiccatiMethod::Thesis));
                 prop_assert!(sol.values().iter().all(|m| finite(m.iter())));
                 let e = try_case!(energy(&reg, k, EnergyMethod::Thesis));
-                let finite_energy = e.control_weight.is_finite() && e.k_times_v.is_finite() && e.scaled.is_finite();
-                // Known defects (reported): the quadratic in x0 overflows for |x0| near 1e300, and a
-                // subnormal K gives NaN terms, yet `energy` returns Ok; counted apart, not asserted.
-                if !finite_energy && (x0.iter().any(|v| v.abs() >= 1e150) || k < f64::MIN_POSITIVE) {
-                    return Ok(Outcome::Skipped("energy Ok but not finite, known stochreg defect"));
-                }
-                prop_assert!(finite_energy, "{:?}", e);
+                prop_assert!(
+                    e.control_weight.is_finite() && e.k_times_v.is_finite() && e.scaled.is_finite(),
+                    "{:?}",
+                    e
+                );
                 propagate_and_simulate(&reg, &sol, exact)
             },
         );
 }
 
-/// Found by the suite: each of these panicked (index out of bounds) or returned non-finite `Ok`.
+/// Found by the suite (the grid cap by reading): each of these panicked (index out of bounds),
+/// returned non-finite `Ok`, or would have exhausted memory.
 #[test]
 fn defects_found_by_the_suite() {
     let pts = [(0.0, 1.0), (1.0, 2.0), (2.0, 5.0)];
@@ -239,4 +238,46 @@ fn defects_found_by_the_suite() {
     ));
     let a = DMatrix::from_row_slice(2, 2, &[f64::MIN_POSITIVE / 4.0, 0.0, 0.0, 2.47]);
     assert!(matches!(solve_lyapunov(&a, &(DMatrix::identity(2, 2) * 4.0)), Err(stochreg::Error::Singular { .. })));
+
+    let spec = |x0: Vector2<f64>, a: f64, t: (f64, f64, f64)| RegulatorSpec {
+        a: Matrix2::new(a, 0.0, 0.0, a),
+        b: Vector2::new(-0.064, 0.0),
+        a_tilde_inv: DMatrix::identity(2, 2) * 0.1,
+        control_weight: Matrix1::new(0.01),
+        noise: Noise::Scaled(1.0),
+        x0,
+        t0: t.0,
+        tf: t.1,
+        dt: t.2,
+    };
+    // `energy` returned Ok with infinite terms: the quadratic in x0 = (1e300, 0) overflows.
+    let reg = Regulator::new(spec(Vector2::new(1e300, 0.0), 0.0, (0.0, 0.01, 0.01))).unwrap();
+    let e = energy(&reg, 0.01, EnergyMethod::Thesis);
+    assert!(
+        matches!(e, Err(stochreg::Error::Lti(lti::Error::NonFiniteValue { value, .. })) if !value.is_finite()),
+        "{e:?}"
+    );
+    // ... and NaN terms for a subnormal K (on a grid of no steps, where R = 0 and 0 / K = NaN
+    // in the gain): 1/K overflows, now refused up front.
+    let reg = Regulator::new(spec(Vector2::new(1.0, 1.0), 0.0, (1e300, 1e300, 0.01))).unwrap();
+    let tiny = f64::MIN_POSITIVE / 4.0;
+    for r in [
+        energy(&reg, tiny, EnergyMethod::Thesis).map(|_| ()),
+        solve_riccati(&reg, tiny, RiccatiMethod::Thesis).map(|_| ()),
+    ] {
+        assert!(matches!(r, Err(stochreg::Error::InvalidParameter { what: "K", value, .. }) if value == tiny), "{r:?}");
+    }
+    // `Propagator::new` under RK4 returned Ok with non-finite maps for dt = 1e300 ((h A)^4 overflows).
+    let reg = Regulator::new(spec(Vector2::new(1.0, 1.0), -1.0, (0.0, 1e300, 1e300))).unwrap();
+    let schedule = ControlSchedule::open_loop(*reg.grid(), vec![nalgebra::Vector1::zeros(); 2]).unwrap();
+    let rk4 = Propagator::new(&reg, &schedule, Scheme::Rk4NoiseHeld(stochreg::GainReading::Held));
+    assert!(matches!(rk4, Err(stochreg::Error::NonFiniteStepMap { step: 0, map: "F", .. })), "{rk4:?}");
+    let exact = Propagator::new(&reg, &schedule, Scheme::Exact);
+    assert!(matches!(exact, Err(stochreg::Error::Lti(lti::Error::ExponentialOverflow { .. }))), "{exact:?}");
+    // A long horizon at a fine step (1e8 s at 0.01 s, 1e10 steps) would store a matrix per step.
+    let long = Regulator::new(spec(Vector2::new(1.0, 1.0), 0.0, (0.0, 1e8, 0.01)));
+    assert!(
+        matches!(long, Err(stochreg::Error::InvalidCount { what: "grid steps", value: 10_000_000_000, .. })),
+        "{long:?}"
+    );
 }
