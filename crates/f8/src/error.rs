@@ -92,6 +92,19 @@ pub enum Error {
         /// What it must satisfy.
         requirement: &'static str,
     },
+    /// A covariance of [`crate::stochastic::covariances`] stopped being finite
+    /// (an unstable step map overflows it).
+    #[error("covariance P_{step}[{row}, {col}] = {value} is not finite")]
+    CovarianceNotFinite {
+        /// The grid point (P_0 = 0 is at step 0).
+        step: usize,
+        /// Row of the first non-finite entry.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
     /// A configuration count (samples, grid points) that is zero or too large.
     #[error("{what} = {value} must be {requirement}")]
     InvalidCount {

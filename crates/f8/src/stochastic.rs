@@ -180,7 +180,8 @@ pub fn initial_state(model: &F8Model, target: PhasePoint, motion: TargetMotion) 
 /// 1/radius^2 vanishes (a huge radius, or radii more than about 1e7 apart),
 /// and [`stochreg::Error::Lti`] when a weight 1/radius^2 overflows (a tiny
 /// radius) or an entry of A or of the start state overflows (a target near
-/// f64::MAX).
+/// f64::MAX), and [`stochreg::Error::InvalidCount`] for a grid of more than
+/// [`stochreg::MAX_GRID_STEPS`] steps.
 pub fn regulator(model: &F8Model, config: &StochasticConfig) -> Result<Regulator<STATES, 1>> {
     let (a, b) = xplane_plant(model, config.target, config.motion);
     let a_tilde_inv = DMatrix::from_row_slice(
@@ -231,15 +232,23 @@ pub fn open_loop(schedule: &Schedule, grid: &lti::TimeGrid) -> Result<ControlSch
 
 /// The covariance of the noisy state at every grid point of a law's step
 /// maps, from a deterministic start: P_0 = 0, P_{k+1} = F_k P_k F_k^T + L_k L_k^T.
-pub fn covariances(law: &stochreg::Propagator<STATES>) -> Vec<SMatrix<f64, STATES, STATES>> {
+///
+/// # Errors
+/// [`Error::CovarianceNotFinite`] naming the grid point and entry when a P_k
+/// has a NaN or infinite entry (an unstable step map overflows it).
+pub fn covariances(law: &stochreg::Propagator<STATES>) -> Result<Vec<SMatrix<f64, STATES, STATES>>> {
     let mut p = SMatrix::<f64, STATES, STATES>::zeros();
     let mut out = vec![p];
     for k in 0..law.steps() {
         let (f, _, l) = law.step_map(k);
         p = f * p * f.transpose() + l * l.transpose();
+        if let Some((i, value)) = p.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let (row, col) = (i % STATES, i / STATES);
+            return Err(Error::CovarianceNotFinite { step: k + 1, row, col, value: *value });
+        }
         out.push(p);
     }
-    out
+    Ok(out)
 }
 
 /// The target-manifold distance sqrt((e_x / a)^2 + (e_v / b)^2) of a state.
@@ -303,7 +312,7 @@ mod tests {
             stochreg::Scheme::Exact,
         )
         .unwrap();
-        let p = covariances(&law);
+        let p = covariances(&law).unwrap();
         let t = 0.1;
         assert!((p[10][(1, 1)] / (4.0 * t) - 1.0).abs() < 0.01);
         assert!((p[10][(0, 0)] / (4.0 * t.powi(3) / 3.0) - 1.0).abs() < 0.01);

@@ -779,7 +779,7 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
             ),
         );
         admissible_never_better &= better_admissible == 0;
-        let cov = covariances(&laws[0]);
+        let cov = covariances(&laws[0])?;
         let at = ((THESIS_INTERCEPT_TIME / dt).round() as usize).min(cov.len() - 1);
         summary.push(format!(
             "{label}: deterministic P = {:.3} (gust spread at 4.5 s under it: {:.0} ft, {:.0} ft/s); Riccati controls \
@@ -800,7 +800,7 @@ fn stochastic_section(s: &mut Section) -> Result<()> {
             // Figure 14: the deterministic mean path in the relative plane, its
             // 2-sigma spread at closest approach, the manifold, and two Riccati paths.
             let mean = laws[0].mean_trajectory();
-            let cov = covariances(&laws[0]);
+            let cov = covariances(&laws[0])?;
             let (closest, _) = mean
                 .iter()
                 .enumerate()

@@ -290,19 +290,13 @@ fn stochastic_xplane() {
                     stochreg::Scheme::Rk4NoiseHeld(stochreg::GainReading::Held)
                 };
                 let law = try_case!(stochreg::Propagator::new(&reg, &inputs, scheme));
-                // Known defect (stochreg, reported): an RK4 step map of a huge step overflows and
-                // `Propagator::new` still returns Ok; counted apart, not asserted.
                 let maps_finite = (0..law.steps()).all(|k| {
                     let (f, c, l) = law.step_map(k);
                     finite(f.iter()) && finite(c.iter()) && finite(l.iter())
                 });
-                if !maps_finite {
-                    return Ok(Outcome::Skipped("RK4 step map not finite, known stochreg defect"));
-                }
-                // `covariances` returns no error: an unstable step map can overflow P.
-                if !covariances(&law).iter().all(|p| finite(p.iter())) {
-                    return Ok(Outcome::Skipped("covariance overflows, covariances has no error"));
-                }
+                prop_assert!(maps_finite);
+                let p = try_case!(covariances(&law));
+                prop_assert!(p.iter().all(|p| finite(p.iter())));
                 Ok(Outcome::Ok)
             },
         );
@@ -371,4 +365,17 @@ fn defects_found_by_the_suite() {
     let problem = xplane_problem(&model, PhasePoint { x: 1500.0, vx: 1e300 }, channels, 0.2).unwrap();
     let s = solved(&problem, &mintime::Schedule::new([vec![0.1; 3], vec![0.1; 3]], 1.0)).unwrap();
     assert!(s.residual.is_finite() && s.residual >= 1e300, "{}", s.residual);
+    // `covariances` had no error path: RK4 at a 20 s step is unstable for the pitch dynamics
+    // (|R(h lambda)| >> 1), and over 50 steps P overflowed to inf and NaN.
+    let c = StochasticConfig::new(THESIS_TARGET, TargetMotion::Fixed, 1.0, 1.0, 1.0, 1000.0, 20.0).unwrap();
+    let reg = regulator(&model, &c).unwrap();
+    let grid = c.grid().unwrap();
+    let inputs = open_loop(&Schedule::pulse_coast_pulse(0.0, 0.0, 0.0).unwrap(), &grid).unwrap();
+    let law =
+        stochreg::Propagator::new(&reg, &inputs, stochreg::Scheme::Rk4NoiseHeld(stochreg::GainReading::Held)).unwrap();
+    let p = covariances(&law);
+    assert!(
+        matches!(p, Err(f8::Error::CovarianceNotFinite { step, value, .. }) if step > 1 && !value.is_finite()),
+        "{p:?}"
+    );
 }
