@@ -104,7 +104,7 @@ fn scenario_run() {
     tally("scenario_run")
         .entry_points("`Scenario::parse`, `Engagement::run` (one engagement per case)")
         .input_classes(&format!("{SCENARIO_CLASSES}; duration at most 10 s"))
-        .run(config(1_000), proptest::collection::vec(nasty(), 14), |values| {
+        .run(config(10_000), proptest::collection::vec(nasty(), 14), |values| {
             let s = try_case!(Scenario::parse(&scenario(&values, 1)));
             if s.engagement.settings().duration > 10.0 {
                 return Ok(Outcome::Skipped("over 10 s"));
@@ -263,7 +263,7 @@ fn selectors() {
              ordinary line of sight; at most 500 Riccati steps",
         )
         .run(
-            config(5_000),
+            config(10_000),
             (
                 (often(0.2, 5.0), often(0.0, 2.0), often(0.1, 2.0), often(0.5, 5.0), often(0.0, 1.0)),
                 (often(0.02, 0.5), often(0.5, 10.0), often(0.0, 1.0), often(0.005, 0.1)),

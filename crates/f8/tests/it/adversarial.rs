@@ -131,7 +131,7 @@ fn pulse_intercepts() {
              ordinary (3 in 4), else nasty; optimizer configuration valid with 1..4 iterations and 1..3 continuations (7 in 8), else nasty; 24 readings",
         )
         .run(
-            config(2_000),
+            config(10_000),
             (
                 (mostly(1500.0, 3500.0), mostly(200.0, 400.0)),
                 prop_oneof![Just(None), mostly(0.0, 5.0).prop_map(Some)],
@@ -177,7 +177,7 @@ fn minimum_times() {
              0..3 roll starts mostly in [0, 1]; optimizer configuration valid with 1..4 iterations and 1..3 continuations (7 in 8), else nasty",
         )
         .run(
-            config(1_000),
+            config(10_000),
             (
                 (mostly(2599.0, 2601.0), mostly(309.9, 310.1)),
                 prop_oneof![3 => 4usize..7, 1 => 0usize..4],
@@ -314,7 +314,7 @@ fn reachable_regions() {
              at most 60 steps per flight",
         )
         .run(
-            config(2_000),
+            config(10_000),
             (
                 (mostly(-0.1, 0.1), mostly(0.1, 1.0), mostly(1.0, 5.0), mostly(0.1, 0.5)),
                 (prop_oneof![3 => 2usize..6, 1 => 0usize..2], prop_oneof![3 => 1usize..3, 1 => Just(0)]),
