@@ -118,6 +118,26 @@ fn sound(plant: &PitchPlant, x0: &Vector2<f64>, i: &Intercept, rate: f64, t0: f6
         && (!tight || ((recomputed - i.miss).abs() <= 1e-9 * (1.0 + i.miss) && i.miss <= 1e-6 * (1.0 + y.amax())))
 }
 
+/// One case of the intercept properties: plant `p`, start `x`, the target (1 + rate t, rate),
+/// horizon `h` and an evaluation budget; an `Ok` must be [`sound`].
+fn intercept_case(
+    p: [f64; 4],
+    x: [f64; 2],
+    t0: f64,
+    h: f64,
+    rate: f64,
+    evals: usize,
+) -> Result<Outcome, TestCaseError> {
+    let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
+    let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
+    let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
+    let x0 = Vector2::from(x);
+    let i = try_case!(plant.earliest_intercept(t0, &x0, &target, &c));
+    let ordinary = p.iter().chain(&x).chain([&rate]).all(|v| v.abs() <= 1e6) && p[0] >= 1e-6;
+    prop_assert!(sound(&plant, &x0, &i, rate, t0, h, ordinary), "{:?}", i);
+    Ok(Outcome::Ok)
+}
+
 #[test]
 fn earliest_intercept() {
     // Each intercept search evaluates the target up to max_evaluations times.
@@ -129,16 +149,7 @@ fn earliest_intercept() {
         .run(
             config(10_000),
             (params(), proptest::array::uniform2(nasty()), nasty(), nasty(), nasty(), 1usize..200),
-            |(p, x, t0, h, rate, evals)| {
-                let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
-                let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
-                let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
-                let x0 = Vector2::from(x);
-                let i = try_case!(plant.earliest_intercept(t0, &x0, &target, &c));
-                let ordinary = p.iter().chain(&x).chain([&rate]).all(|v| v.abs() <= 1e6) && p[0] >= 1e-6;
-                prop_assert!(sound(&plant, &x0, &i, rate, t0, h, ordinary), "{:?}", i);
-                Ok(Outcome::Ok)
-            },
+            |(p, x, t0, h, rate, evals)| intercept_case(p, x, t0, h, rate, evals),
         );
 }
 
@@ -306,16 +317,7 @@ fn earliest_intercept_usual_inputs() {
                 often(-1.0, 1.0),
                 50usize..500,
             ),
-            |(p, x, t0, h, rate, evals)| {
-                let plant = try_case!(PitchPlant::new(p[0], p[1], p[2], p[3]));
-                let c = try_case!(InterceptConfig::with_limits(h, 1e-3, 1e-9, evals, 4));
-                let target = try_case!(FnTarget::new(move |t: f64| Vector2::new(1.0 + rate * t, rate), rate.abs()));
-                let x0 = Vector2::from(x);
-                let i = try_case!(plant.earliest_intercept(t0, &x0, &target, &c));
-                let ordinary = p.iter().chain(&x).chain([&rate]).all(|v| v.abs() <= 1e6) && p[0] >= 1e-6;
-                prop_assert!(sound(&plant, &x0, &i, rate, t0, h, ordinary), "{:?}", i);
-                Ok(Outcome::Ok)
-            },
+            |(p, x, t0, h, rate, evals)| intercept_case(p, x, t0, h, rate, evals),
         );
 }
 
