@@ -13,19 +13,16 @@ fn config() -> mintime::SwitchConfig {
     mintime::SwitchConfig::new(1e-6, 40, 30, 1e-2, 1e-6).expect("config")
 }
 
+/// The chapter's target reached at the thesis's 4.5 s, the second pulse free (0.05 s RK4).
+fn thesis_point_at_4_5_s(model: &F8Model) -> f8::chapter4::Solved {
+    pulse_intercept(model, THESIS_TARGET, TargetMotion::Fixed, PulseFreedom::FixedInterceptTime, 4.5, &config(), 0.05)
+        .expect("the chapter's target is reachable at 4.5 s")
+}
+
 #[test]
 fn mintime_switch_times_reach_the_point_when_flown() {
     let model = report_model();
-    let solved = pulse_intercept(
-        &model,
-        THESIS_TARGET,
-        TargetMotion::Fixed,
-        PulseFreedom::FixedInterceptTime,
-        4.5,
-        &config(),
-        0.05,
-    )
-    .unwrap();
+    let solved = thesis_point_at_4_5_s(&model);
     assert!(solved.residual < 1e-6);
     // An independent check: fly the returned schedule with f8's own integrator.
     let flight = fly(&model, &solved.schedule, 4.5, 0.05).unwrap();
@@ -63,24 +60,7 @@ fn an_unreachable_point_is_a_typed_error() {
         other => panic!("expected Unreachable, got {other:?}"),
     }
     assert!(matches!(
-        minimum_time(
-            &model,
-            far,
-            &pulse_intercept(
-                &model,
-                THESIS_TARGET,
-                TargetMotion::Fixed,
-                PulseFreedom::FixedInterceptTime,
-                4.5,
-                &config(),
-                0.05
-            )
-            .unwrap(),
-            2,
-            &[0.5],
-            &config(),
-            0.05
-        ),
+        minimum_time(&model, far, &thesis_point_at_4_5_s(&model), 2, &[0.5], &config(), 0.05),
         Err(Error::InvalidCount { .. })
     ));
 }
